@@ -1,0 +1,13 @@
+//! # epicyclic
+//!
+//! Dynamic load sharing of star and planetary gear trains with asymmetric helical teeth.
+//!
+//! The data flow is one-way: a [`model::TrainSpec`] (raw, human units, mirrors the TOML file) is
+//! validated into a [`model::GearTrain`] (checked physics, SI units), assembled into an
+//! [`assembly::System`] (DOF map, M, C, K, mesh elements, excitation), solved
+//! ([`solve`]) and analysed ([`analysis`]). The physics follows the project's MODEL.md; section
+//! numbers in the docs refer to it.
+#![warn(missing_docs)]
+
+pub mod gear;
+pub mod math;
