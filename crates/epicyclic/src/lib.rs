@@ -4,10 +4,23 @@
 //!
 //! The data flow is one-way: a [`model::TrainSpec`] (raw, human units, mirrors the TOML file) is
 //! validated into a [`model::GearTrain`] (checked physics, SI units), assembled into an
-//! [`assembly::System`] (DOF map, M, C, K, mesh elements, excitation), solved
-//! ([`solve`]) and analysed ([`analysis`]). The physics follows the project's MODEL.md; section
-//! numbers in the docs refer to it.
+//! [`assembly::System`] (DOF map, M, C, K, mesh elements, excitation), solved ([`solve`]) and
+//! analysed ([`analysis`]). The physics follows the project's MODEL.md; section numbers in the
+//! docs refer to it.
+//!
+//! ```
+//! let spec = epicyclic::model::preset("paper").unwrap();
+//! let run = epicyclic::PeriodicRun::new(&spec).unwrap();
+//! assert!((run.sharing.stages[0].lsc - 1.264924).abs() < 1e-6);
+//! ```
 #![warn(missing_docs)]
 
+pub mod analysis;
+pub mod assembly;
 pub mod gear;
 pub mod math;
+pub mod model;
+pub mod solve;
+
+mod run;
+pub use run::{Error, PeriodicRun, RunOptions};

@@ -1,0 +1,116 @@
+//! Model specification (serde, human units), validation and the validated [`GearTrain`] (SI).
+//!
+//! Presets are data: [`preset`] returns a [`TrainSpec`]; the `paper` preset is also shipped as
+//! `examples/paper.toml` and parses to the identical model.
+
+mod overrides;
+mod spec;
+mod train;
+mod validate;
+
+pub use spec::*;
+pub use train::*;
+
+/// Errors of the model layer: parsing, overrides and validation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// A field has an unacceptable value.
+    #[error("{path} = {value}: {expected}")]
+    Invalid {
+        /// Dotted path of the field in the model file.
+        path: String,
+        /// The value given, with its unit.
+        value: String,
+        /// What was expected instead.
+        expected: String,
+    },
+    /// The TOML text could not be read as a model (syntax, unknown key, wrong type).
+    #[error("model file: {0}")]
+    Parse(String),
+    /// A `PATH=VALUE` override could not be applied.
+    #[error("override `{assignment}`: {reason}")]
+    Override {
+        /// The override as given.
+        assignment: String,
+        /// Why it failed.
+        reason: String,
+    },
+    /// No preset of that name.
+    #[error("unknown preset `{name}`; known presets: {known}")]
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+        /// Comma-separated list of known presets.
+        known: String,
+    },
+}
+
+/// Names and one-line descriptions of the built-in presets.
+pub const PRESETS: &[(&str, &str)] = &[
+    ("paper", "the paper's two-stage asymmetric (20°/30°) star train, Table 2 data, SunAnchored (default)"),
+    ("symmetric20", "as `paper` with symmetric 20°/20° teeth in both stages (Table 1 SGSPA)"),
+    ("paper-compat", "as `paper` with the paper's double-anchored torsional springs (PaperCompat)"),
+];
+
+/// The built-in preset `name`.
+pub fn preset(name: &str) -> Result<TrainSpec, ModelError> {
+    let mut spec = TrainSpec::default();
+    match name {
+        "paper" => {}
+        "symmetric20" => {
+            spec.stage1.drive_pressure_angle_deg = 20.0;
+            spec.stage2.drive_pressure_angle_deg = 20.0;
+        }
+        "paper-compat" => spec.anchor = AnchorMode::PaperCompat,
+        _ => {
+            let known = PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ");
+            return Err(ModelError::UnknownPreset { name: name.to_string(), known });
+        }
+    }
+    Ok(spec)
+}
+
+impl TrainSpec {
+    /// Parses a model file. Unknown keys are errors; omitted keys take the `paper` defaults.
+    pub fn from_toml_str(text: &str) -> Result<Self, ModelError> {
+        toml::from_str(text).map_err(|e| ModelError::Parse(e.to_string()))
+    }
+
+    /// Writes the spec as TOML.
+    pub fn to_toml_string(&self) -> Result<String, ModelError> {
+        toml::to_string(self).map_err(|e| ModelError::Parse(e.to_string()))
+    }
+
+    /// The same model with every derived default written out: equal star angles, axial support
+    /// stiffnesses, runout phases, masses and inertias from geometry, load torque. Validating the
+    /// result gives the same [`GearTrain`].
+    pub fn resolved(&self) -> Result<Self, ModelError> {
+        let train = self.validate()?;
+        let mut out = self.clone();
+        out.star_angles_deg = Some(train.star_angles_rad.iter().map(|a| a.to_degrees()).collect());
+        out.operating.load_torque_nm = Some(train.load_torque_nm);
+        let fill = |b: &mut BodySpec, m: &BodyModel| {
+            b.mass_kg = Some(m.mass.mass_kg);
+            b.inertia_kg_m2 = Some(m.mass.inertia_kg_m2);
+        };
+        fill(&mut out.bodies.ring, &train.ring);
+        fill(&mut out.bodies.sun, &train.sun);
+        fill(&mut out.bodies.small_star, &train.small_stars[0]);
+        fill(&mut out.bodies.large_star, &train.large_stars[0]);
+        for s in [&mut out.supports.ring, &mut out.supports.sun, &mut out.supports.small_star, &mut out.supports.large_star] {
+            s.axial_n_per_m = Some(s.axial_n_per_m.unwrap_or(s.radial_n_per_m));
+        }
+        let e = &mut out.errors;
+        e.ring.runout_phase_rad = Some(e.ring.runout_phase_rad.unwrap_or(e.ring.eccentricity_phase_rad));
+        e.sun.runout_phase_rad = Some(e.sun.runout_phase_rad.unwrap_or(e.sun.eccentricity_phase_rad));
+        for s in [&mut e.small_star, &mut e.large_star] {
+            if s.runout_phase_rad.is_none() {
+                s.runout_phase_rad = Some(s.eccentricity_phase_rad.clone());
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,429 @@
+//! The raw model specification: mirrors the TOML file, human units at the edge (degrees, mm, µm,
+//! r/min), every field with a default equal to the paper's Table 2 system (MODEL.md §10.1).
+//!
+//! Nothing here is checked; [`TrainSpec::validate`](crate::model::TrainSpec::validate) turns a
+//! spec into a [`GearTrain`](crate::model::GearTrain) in SI units.
+
+use serde::{Deserialize, Serialize};
+
+/// How the rigid-body rotation of the chain is removed and where the torque enters (§4.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum AnchorMode {
+    /// Ring torque-driven and torsionally free, stars free on their pins, sun on an output-shaft
+    /// spring to a generator held at nominal speed (the physical default).
+    #[default]
+    SunAnchored,
+    /// Ring on a stiff input shaft to a motor at nominal speed, load torque on the sun.
+    RingAnchored,
+    /// The paper's equations: torsional springs to ground on every body, T_in on the ring and
+    /// T_o on the sun at once (double-anchored; torque leaks to ground).
+    PaperCompat,
+}
+
+/// A per-star quantity: one value for every star, or one value per star in star order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PerStar {
+    /// The same value on every star.
+    All(f64),
+    /// One value per star (length must equal the number of stars).
+    Each(Vec<f64>),
+}
+
+impl PerStar {
+    /// The value for star `i` (0-based), or `None` when a list is too short.
+    pub fn get(&self, i: usize) -> Option<f64> {
+        match self {
+            PerStar::All(v) => Some(*v),
+            PerStar::Each(v) => v.get(i).copied(),
+        }
+    }
+
+    /// The explicit per-star list for `n` stars (values missing from a short list are NaN, which
+    /// validation rejects).
+    pub fn expand(&self, n: usize) -> Vec<f64> {
+        (0..n).map(|i| self.get(i).unwrap_or(f64::NAN)).collect()
+    }
+}
+
+impl From<f64> for PerStar {
+    fn from(v: f64) -> Self {
+        PerStar::All(v)
+    }
+}
+
+/// The whole two-stage star train (MODEL.md §0): ring → N small stars → coupled large stars → sun.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainSpec {
+    /// Number of stars N (≥ 2).
+    pub stars: u32,
+    /// Star angles φ_i [deg], CCW from +x; omitted means equally spaced, 360°(i−1)/N.
+    pub star_angles_deg: Option<Vec<f64>>,
+    /// Torsional boundary mode (§4.5).
+    pub anchor: AnchorMode,
+    /// Sign σ of the projected (vector) errors: +1 interference-positive (default), −1 the paper's
+    /// printed signs (§5.2, D13).
+    pub error_sign: i32,
+    /// Tooth numbers.
+    pub teeth: TeethSpec,
+    /// Rack data common to all gears.
+    pub tooth: ToothSpec,
+    /// Stage 1: ring with the small stars (internal meshes).
+    pub stage1: StageSpec,
+    /// Stage 2: large stars with the sun (external meshes).
+    pub stage2: StageSpec,
+    /// Torque and speed.
+    pub operating: OperatingSpec,
+    /// Material and body proportions used for masses from geometry (§2.7).
+    pub material: MaterialSpec,
+    /// Bearing supports of every body (§4.3).
+    pub supports: SupportsSpec,
+    /// Torsional coupling between the small and the large star of each compound star (§4.4).
+    pub coupling: CouplingSpec,
+    /// Torsional shafts and anchors (§4.5).
+    pub shafts: ShaftsSpec,
+    /// Mass and inertia overrides.
+    pub bodies: BodiesSpec,
+    /// Geometric errors of every body (§5).
+    pub errors: ErrorsSpec,
+}
+
+/// Tooth numbers z of the four gear kinds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TeethSpec {
+    /// Ring (internal gear), z_I.
+    pub ring: u32,
+    /// Small star, z_p1.
+    pub small_star: u32,
+    /// Large star, z_p2.
+    pub large_star: u32,
+    /// Sun, z_S.
+    pub sun: u32,
+}
+
+/// Basic rack: module, helix angle, addendum and dedendum, star tip clearance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ToothSpec {
+    /// Normal module m_n [mm].
+    pub module_mm: f64,
+    /// Reference helix angle β [deg].
+    pub helix_angle_deg: f64,
+    /// Addendum coefficient h_a*.
+    pub addendum_coeff: f64,
+    /// Dedendum coefficient h_f*.
+    pub dedendum_coeff: f64,
+    /// Minimum clearance between the tip circles of neighbouring stars, in normal modules.
+    pub star_tip_clearance_modules: f64,
+}
+
+/// One stage: flank angles, face width, mesh stiffness and damping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StageSpec {
+    /// Drive-flank (loaded) normal pressure angle α_n^d [deg].
+    pub drive_pressure_angle_deg: f64,
+    /// Coast-flank normal pressure angle α_n^c [deg].
+    pub coast_pressure_angle_deg: f64,
+    /// Face width b [mm].
+    pub face_width_mm: f64,
+    /// Mean mesh stiffness k along the normal [N/m].
+    pub mesh_stiffness_n_per_m: f64,
+    /// Mesh viscous damping c [N·s/m].
+    pub mesh_damping_ns_per_m: f64,
+    /// Axial sign χ of the normal (helix hand × torque direction), ±1.
+    pub axial_sign: i32,
+    /// Direct constant offset e^add added to each mesh's error along the normal [µm].
+    pub extra_error_um: PerStar,
+}
+
+/// Applied torque and input speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OperatingSpec {
+    /// Input torque T_in on the ring, CCW [N·m].
+    pub input_torque_nm: f64,
+    /// Input (ring) speed Ω_I, CCW [r/min].
+    pub input_speed_rpm: f64,
+    /// Load torque on the sun in `RingAnchored` mode [N·m]; omitted means the ideal output torque
+    /// T_in z_p1 z_S / (z_I z_p2).
+    pub load_torque_nm: Option<f64>,
+}
+
+/// Steel annulus idealisation for masses from geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MaterialSpec {
+    /// Density ρ [kg/m³].
+    pub density_kg_per_m3: f64,
+    /// Bore radius of the external gears as a fraction κ of the pitch radius.
+    pub bore_ratio: f64,
+    /// Ring rim thickness below the root circle, in normal modules.
+    pub rim_thickness_modules: f64,
+}
+
+/// Support of one body: isotropic radial spring on x, y; axial spring on z; damping ratio.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SupportSpec {
+    /// Radial stiffness K_r on x and y [N/m]; 0 makes the member floating.
+    pub radial_n_per_m: f64,
+    /// Axial stiffness K_z [N/m]; omitted means equal to the radial stiffness (A7).
+    pub axial_n_per_m: Option<f64>,
+    /// Damping ratio ζ_b of the support, C = 2ζ√(K m).
+    pub damping_ratio: f64,
+}
+
+/// Supports of the four body kinds (the star values apply to every star).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SupportsSpec {
+    /// Ring.
+    pub ring: SupportSpec,
+    /// Sun.
+    pub sun: SupportSpec,
+    /// Every small star.
+    pub small_star: SupportSpec,
+    /// Every large star.
+    pub large_star: SupportSpec,
+}
+
+/// Small–large star torsional coupling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CouplingSpec {
+    /// Stiffness K_c referred to the small-star drive base radius [N/m] (A6):
+    /// k_θ = K_c r_b,p1².
+    pub stiffness_n_per_m: f64,
+    /// Damping ratio ζ_c.
+    pub damping_ratio: f64,
+}
+
+/// Torsional shafts in u-units (N/m on u = r_b θ).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ShaftsSpec {
+    /// Sun output shaft K_So (`SunAnchored`; the sun's spring in `PaperCompat`) [N/m].
+    pub output_stiffness_n_per_m: f64,
+    /// Ring input shaft K_Ii (`RingAnchored`; the ring's spring in `PaperCompat`) [N/m].
+    pub input_stiffness_n_per_m: f64,
+    /// Star torsional springs to ground, `PaperCompat` only [N/m].
+    pub star_stiffness_n_per_m: f64,
+    /// Shaft damping ratio ζ_t (not used in `PaperCompat`, which has none).
+    pub damping_ratio: f64,
+}
+
+/// Optional mass and polar moment of one body kind; omitted values come from geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct BodySpec {
+    /// Mass m [kg].
+    pub mass_kg: Option<f64>,
+    /// Polar moment J [kg·m²].
+    pub inertia_kg_m2: Option<f64>,
+}
+
+/// Mass overrides of the four body kinds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct BodiesSpec {
+    /// Ring.
+    pub ring: BodySpec,
+    /// Sun.
+    pub sun: BodySpec,
+    /// Every small star.
+    pub small_star: BodySpec,
+    /// Every large star.
+    pub large_star: BodySpec,
+}
+
+/// Errors of one body (§5): rotating eccentricity and bearing runout, fixed installation error,
+/// constant base-pitch and profile errors. `T` is `f64` for the ring and sun and [`PerStar`] for
+/// the stars.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default, bound(deserialize = "T: Deserialize<'de> + From<f64>"))]
+pub struct BodyErrorSpec<T> {
+    /// Manufacturing eccentricity E [µm] (rotates with the body).
+    pub eccentricity_um: T,
+    /// Eccentricity phase γ [rad], fixed frame from +x at t = 0.
+    pub eccentricity_phase_rad: T,
+    /// Bearing runout E_b [µm] (rotates with the body).
+    pub runout_um: T,
+    /// Runout phase γ_b [rad]; omitted means equal to the eccentricity phase (A10).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub runout_phase_rad: Option<T>,
+    /// Installation error A [µm] (fixed in space).
+    pub installation_um: T,
+    /// Installation phase η [rad] (the paper's β_j).
+    pub installation_phase_rad: T,
+    /// Base pitch error e_p [µm], constant (A11), positive = interference.
+    pub base_pitch_um: T,
+    /// Profile error ξ [µm], constant (A11), positive = interference.
+    pub profile_um: T,
+}
+
+impl<T: From<f64>> Default for BodyErrorSpec<T> {
+    fn default() -> Self {
+        Self {
+            eccentricity_um: 6.0.into(),
+            eccentricity_phase_rad: 0.5.into(),
+            runout_um: 6.0.into(),
+            runout_phase_rad: None,
+            installation_um: 6.0.into(),
+            installation_phase_rad: 0.5.into(),
+            base_pitch_um: 6.0.into(),
+            profile_um: 6.0.into(),
+        }
+    }
+}
+
+impl<T: From<f64>> BodyErrorSpec<T> {
+    /// All errors zero.
+    pub fn zero() -> Self {
+        Self {
+            eccentricity_um: 0.0.into(),
+            eccentricity_phase_rad: 0.0.into(),
+            runout_um: 0.0.into(),
+            runout_phase_rad: None,
+            installation_um: 0.0.into(),
+            installation_phase_rad: 0.0.into(),
+            base_pitch_um: 0.0.into(),
+            profile_um: 0.0.into(),
+        }
+    }
+}
+
+/// Errors of all bodies.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ErrorsSpec {
+    /// Ring.
+    pub ring: BodyErrorSpec<f64>,
+    /// Sun.
+    pub sun: BodyErrorSpec<f64>,
+    /// Small stars (scalar = every star, list = per star).
+    pub small_star: BodyErrorSpec<PerStar>,
+    /// Large stars (scalar = every star, list = per star).
+    pub large_star: BodyErrorSpec<PerStar>,
+}
+
+impl ErrorsSpec {
+    /// Every error of every body zero.
+    pub fn zero() -> Self {
+        Self {
+            ring: BodyErrorSpec::zero(),
+            sun: BodyErrorSpec::zero(),
+            small_star: BodyErrorSpec::zero(),
+            large_star: BodyErrorSpec::zero(),
+        }
+    }
+}
+
+impl Default for ErrorsSpec {
+    fn default() -> Self {
+        Self {
+            ring: BodyErrorSpec::default(),
+            sun: BodyErrorSpec::default(),
+            small_star: BodyErrorSpec::default(),
+            large_star: BodyErrorSpec::default(),
+        }
+    }
+}
+
+impl Default for TrainSpec {
+    fn default() -> Self {
+        Self {
+            stars: 3,
+            star_angles_deg: None,
+            anchor: AnchorMode::SunAnchored,
+            error_sign: 1,
+            teeth: TeethSpec::default(),
+            tooth: ToothSpec::default(),
+            stage1: StageSpec { mesh_stiffness_n_per_m: 2e10, ..StageSpec::default() },
+            stage2: StageSpec { mesh_stiffness_n_per_m: 1e10, ..StageSpec::default() },
+            operating: OperatingSpec::default(),
+            material: MaterialSpec::default(),
+            supports: SupportsSpec::default(),
+            coupling: CouplingSpec::default(),
+            shafts: ShaftsSpec::default(),
+            bodies: BodiesSpec::default(),
+            errors: ErrorsSpec::default(),
+        }
+    }
+}
+
+impl Default for TeethSpec {
+    fn default() -> Self {
+        Self { ring: 160, small_star: 40, large_star: 80, sun: 40 }
+    }
+}
+
+impl Default for ToothSpec {
+    fn default() -> Self {
+        Self {
+            module_mm: 3.0,
+            helix_angle_deg: 12.18,
+            addendum_coeff: 1.0,
+            dedendum_coeff: 1.25,
+            star_tip_clearance_modules: 0.5,
+        }
+    }
+}
+
+impl Default for StageSpec {
+    fn default() -> Self {
+        Self {
+            drive_pressure_angle_deg: 30.0,
+            coast_pressure_angle_deg: 20.0,
+            face_width_mm: 80.0,
+            mesh_stiffness_n_per_m: 1e10,
+            mesh_damping_ns_per_m: 1e6,
+            axial_sign: 1,
+            extra_error_um: PerStar::All(0.0),
+        }
+    }
+}
+
+impl Default for OperatingSpec {
+    fn default() -> Self {
+        Self { input_torque_nm: 3e5, input_speed_rpm: 17.0, load_torque_nm: None }
+    }
+}
+
+impl Default for MaterialSpec {
+    fn default() -> Self {
+        Self { density_kg_per_m3: 7850.0, bore_ratio: 0.4, rim_thickness_modules: 5.0 }
+    }
+}
+
+impl Default for SupportSpec {
+    fn default() -> Self {
+        Self { radial_n_per_m: 1e13, axial_n_per_m: None, damping_ratio: 0.05 }
+    }
+}
+
+impl Default for SupportsSpec {
+    fn default() -> Self {
+        let stiff = |k: f64| SupportSpec { radial_n_per_m: k, ..SupportSpec::default() };
+        Self { ring: stiff(1e13), small_star: stiff(1e13), large_star: stiff(2e13), sun: stiff(2e13) }
+    }
+}
+
+impl Default for CouplingSpec {
+    fn default() -> Self {
+        Self { stiffness_n_per_m: 1e10, damping_ratio: 0.05 }
+    }
+}
+
+impl Default for ShaftsSpec {
+    fn default() -> Self {
+        Self {
+            output_stiffness_n_per_m: 1e10,
+            input_stiffness_n_per_m: 1e10,
+            star_stiffness_n_per_m: 1e10,
+            damping_ratio: 0.05,
+        }
+    }
+}
