@@ -19,6 +19,7 @@ pub mod analysis;
 pub mod assembly;
 pub mod gear;
 pub mod math;
+pub mod modal;
 pub mod model;
 pub mod solve;
 

@@ -1,0 +1,76 @@
+//! Model input shared by every subcommand: a model file or a preset, then `--set` overrides.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use epicyclic::model::{preset, GearTrain, TrainSpec};
+use std::path::PathBuf;
+
+/// Bad user input: reported with exit code 2.
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Which model to use.
+#[derive(Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// Model file (TOML). Without it, the preset given by --preset (default `paper`).
+    pub model: Option<PathBuf>,
+    /// Built-in preset (see `epicyclic presets`).
+    #[arg(long, conflicts_with = "model")]
+    pub preset: Option<String>,
+    /// Override any model field: PATH=VALUE (TOML value), e.g. stage1.drive_pressure_angle_deg=26.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl ModelArgs {
+    /// A label for reports: the file name or the preset name.
+    pub fn label(&self) -> String {
+        match (&self.model, &self.preset) {
+            (Some(p), _) => p.display().to_string(),
+            (None, Some(p)) => p.clone(),
+            (None, None) => "paper".to_string(),
+        }
+    }
+
+    /// Loads the spec and applies the overrides (no validation yet).
+    pub fn spec(&self) -> Result<TrainSpec> {
+        let base = match &self.model {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
+                TrainSpec::from_toml_str(&text)
+                    .map_err(|e| InputError(format!("{}: {e}", path.display())))?
+            }
+            None => preset(self.preset.as_deref().unwrap_or("paper")).map_err(|e| InputError(e.to_string()))?,
+        };
+        Ok(base.with_assignments(&self.set).map_err(|e| InputError(e.to_string()))?)
+    }
+
+    /// Loads, overrides and validates.
+    pub fn load(&self) -> Result<(TrainSpec, GearTrain)> {
+        let spec = self.spec()?;
+        let train = spec.validate().map_err(|e| InputError(e.to_string()))?;
+        for w in &train.warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok((spec, train))
+    }
+}
+
+/// `epicyclic show-model`: the resolved model as TOML.
+pub fn show_model(args: &ModelArgs) -> Result<()> {
+    let (spec, _) = args.load()?;
+    let resolved = spec.resolved().map_err(|e| InputError(e.to_string()))?;
+    let text = resolved.to_toml_string().context("writing the model as TOML")?;
+    print!("{text}");
+    Ok(())
+}
