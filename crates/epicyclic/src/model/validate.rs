@@ -147,7 +147,7 @@ impl TrainSpec {
 
     fn star_angles(&self, n: usize) -> Result<Vec<f64>, ModelError> {
         let Some(list) = &self.star_angles_deg else {
-            return Ok((0..n).map(|i| std::f64::consts::TAU * i as f64 / n as f64).collect());
+            return Ok((0..n).map(|i| (360.0 * i as f64 / n as f64).to_radians()).collect());
         };
         if list.len() != n {
             return Err(invalid(

@@ -1,0 +1,117 @@
+//! End-to-end tests of the `epicyclic` binary: what a user types and what they see.
+
+use std::process::{Command, Output};
+
+fn epicyclic(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_epicyclic")).args(args).output().expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn default_run_prints_the_paper_stage_lsc_for_both_stages() {
+    // MODEL.md O16: Ω₁ = Ω₂ = 1.264924 for the default model.
+    let o = epicyclic(&["run"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let stage_lines: Vec<&str> = text.lines().filter(|l| l.starts_with("stage ") && l.contains("(")).collect();
+    assert_eq!(stage_lines.len(), 2, "{text}");
+    for line in stage_lines {
+        assert!(line.contains("1.264924"), "{line}");
+    }
+    assert!(text.contains("37500.000 N·m"), "{text}");
+}
+
+#[test]
+fn json_summary_carries_the_stage_lsc() {
+    let o = epicyclic(&["run", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    let stages = v["sharing"]["stages"].as_array().expect("stages");
+    for s in stages {
+        let lsc = s["lsc"].as_f64().expect("lsc");
+        assert!((lsc - 1.264924).abs() < 5e-7, "{lsc}");
+    }
+}
+
+fn assert_bad_input(args: &[&str], field: &str) {
+    let o = epicyclic(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    assert!(stderr(&o).contains(field), "{args:?}: {}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+}
+
+#[test]
+fn negative_stiffness_exits_with_code_2_naming_the_field() {
+    assert_bad_input(&["run", "--set", "stage1.mesh_stiffness_n_per_m=-3e9"], "stage1.mesh_stiffness_n_per_m");
+}
+
+#[test]
+fn fifty_degree_pressure_angle_exits_with_code_2_naming_the_field() {
+    assert_bad_input(&["run", "--set", "stage2.drive_pressure_angle_deg=50"], "stage2.drive_pressure_angle_deg");
+}
+
+#[test]
+fn non_coaxial_teeth_exit_with_code_2_naming_the_field() {
+    assert_bad_input(&["run", "--set", "teeth.large_star=81"], "teeth");
+}
+
+#[test]
+fn five_stars_exit_with_code_2_naming_the_field() {
+    assert_bad_input(&["run", "--set", "stars=5"], "stars = 5");
+}
+
+#[test]
+fn unknown_toml_key_exits_with_code_2_naming_the_key() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, "stars = 3\n[stage1]\nface_widht_mm = 80\n").expect("write");
+    assert_bad_input(&["run", path.to_str().expect("utf-8 path")], "face_widht_mm");
+    assert_bad_input(&["run", "--preset", "nonesuch"], "nonesuch");
+    assert_bad_input(&["run", dir.join("missing.toml").to_str().expect("path")], "missing.toml");
+}
+
+#[test]
+fn show_model_output_runs_to_the_same_result() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-show-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let o = epicyclic(&["show-model", "--preset", "paper-compat"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = dir.join("resolved.toml");
+    std::fs::write(&path, stdout(&o)).expect("write");
+    let from_file = epicyclic(&["run", "--format", "json", path.to_str().expect("path")]);
+    let from_preset = epicyclic(&["run", "--format", "json", "--preset", "paper-compat"]);
+    let a: serde_json::Value = serde_json::from_str(&stdout(&from_file)).expect("json");
+    let b: serde_json::Value = serde_json::from_str(&stdout(&from_preset)).expect("json");
+    assert_eq!(a["sharing"], b["sharing"]);
+}
+
+#[test]
+fn out_directory_gets_time_series_and_summary() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-out-{}", std::process::id()));
+    let o = epicyclic(&["run", "--out", dir.to_str().expect("path")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv written");
+    let header = csv.lines().next().expect("header");
+    assert!(header.starts_with("t_s,force_stage1_star1_n"), "{header}");
+    assert_eq!(header.split(',').count(), 1 + 6 + 6);
+    assert!(csv.lines().count() > 1000);
+    let summary = std::fs::read_to_string(dir.join("summary.json")).expect("summary written");
+    assert!(summary.contains("\"lsc\""));
+}
+
+#[test]
+fn presets_are_listed() {
+    let o = epicyclic(&["presets"]);
+    let text = stdout(&o);
+    for name in ["paper", "symmetric20", "paper-compat"] {
+        assert!(text.lines().any(|l| l.starts_with(name)), "{text}");
+    }
+}
