@@ -9,7 +9,6 @@ use std::path::PathBuf;
 #[derive(Debug)]
 pub struct InputError(pub String);
 
-
 impl std::fmt::Display for InputError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.0)
@@ -47,10 +46,11 @@ impl ModelArgs {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
-                TrainSpec::from_toml_str(&text)
-                    .map_err(|e| InputError(format!("{}: {e}", path.display())))?
+                TrainSpec::from_toml_str(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))?
             }
-            None => preset(self.preset.as_deref().unwrap_or("paper")).map_err(|e| InputError(e.to_string()))?,
+            None => {
+                preset(self.preset.as_deref().unwrap_or("paper")).map_err(|e| InputError(e.to_string()))?
+            }
         };
         Ok(base.with_assignments(&self.set).map_err(|e| InputError(e.to_string()))?)
     }

@@ -34,7 +34,13 @@ pub struct Summary<'a> {
 
 impl<'a> Summary<'a> {
     /// Builds the summary of a run.
-    pub fn new(model: String, method: &str, train: &'a GearTrain, sharing: &'a LoadSharing, samples: usize) -> Self {
+    pub fn new(
+        model: String,
+        method: &str,
+        train: &'a GearTrain,
+        sharing: &'a LoadSharing,
+        samples: usize,
+    ) -> Self {
         Self {
             model,
             method: method.to_string(),
@@ -55,7 +61,11 @@ impl<'a> Summary<'a> {
 
     /// Prints the engineer's table.
     pub fn print_table(&self, out: &mut impl Write) -> Result<()> {
-        writeln!(out, "epicyclic — {} — model `{}` (N = {}, {})", self.method, self.model, self.stars, self.anchor)?;
+        writeln!(
+            out,
+            "epicyclic — {} — model `{}` (N = {}, {})",
+            self.method, self.model, self.stars, self.anchor
+        )?;
         let (t0, t1) = self.window_s;
         writeln!(out, "window {t0:.4}–{t1:.4} s, {} samples\n", self.samples)?;
         writeln!(
@@ -65,7 +75,8 @@ impl<'a> Summary<'a> {
         )?;
         for s in &self.sharing.stages {
             for i in 0..s.star_max.len() {
-                let (name, lsc) = if i == 0 { (s.name.as_str(), format!("{:.6}", s.lsc)) } else { ("", String::new()) };
+                let (name, lsc) =
+                    if i == 0 { (s.name.as_str(), format!("{:.6}", s.lsc)) } else { ("", String::new()) };
                 writeln!(
                     out,
                     "{:<28} {:>9}  {:>4} {:>9.6} {:>9.6} {:>12.3} {:>12.3} {:>11.3}",

@@ -20,7 +20,8 @@ fn default_run_prints_the_paper_stage_lsc_for_both_stages() {
     let o = epicyclic(&["run"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    let stage_lines: Vec<&str> = text.lines().filter(|l| l.starts_with("stage ") && l.contains("(")).collect();
+    let stage_lines: Vec<&str> =
+        text.lines().filter(|l| l.starts_with("stage ") && l.contains("(")).collect();
     assert_eq!(stage_lines.len(), 2, "{text}");
     for line in stage_lines {
         assert!(line.contains("1.264924"), "{line}");
@@ -49,12 +50,18 @@ fn assert_bad_input(args: &[&str], field: &str) {
 
 #[test]
 fn negative_stiffness_exits_with_code_2_naming_the_field() {
-    assert_bad_input(&["run", "--set", "stage1.mesh_stiffness_n_per_m=-3e9"], "stage1.mesh_stiffness_n_per_m");
+    assert_bad_input(
+        &["run", "--set", "stage1.mesh_stiffness_n_per_m=-3e9"],
+        "stage1.mesh_stiffness_n_per_m",
+    );
 }
 
 #[test]
 fn fifty_degree_pressure_angle_exits_with_code_2_naming_the_field() {
-    assert_bad_input(&["run", "--set", "stage2.drive_pressure_angle_deg=50"], "stage2.drive_pressure_angle_deg");
+    assert_bad_input(
+        &["run", "--set", "stage2.drive_pressure_angle_deg=50"],
+        "stage2.drive_pressure_angle_deg",
+    );
 }
 
 #[test]

@@ -150,6 +150,52 @@ pub fn symmetric_eigen(a: &Matrix) -> Option<(Vec<f64>, Matrix)> {
     Some((values, vectors))
 }
 
+/// A complex number as a plain (re, im) pair, so no backend type leaks into the public API.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Complex {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+impl Complex {
+    /// Modulus |z|.
+    pub fn abs(self) -> f64 {
+        self.re.hypot(self.im)
+    }
+
+    /// Squared modulus |z|².
+    pub fn norm_sqr(self) -> f64 {
+        self.re * self.re + self.im * self.im
+    }
+}
+
+/// Eigen-decomposition of a general (non-symmetric) real square matrix: A v_j = λ_j v_j.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralEigen {
+    /// Eigenvalues λ_j; complex ones come in conjugate pairs, real ones have `im == 0` exactly.
+    pub values: Vec<Complex>,
+    /// Right eigenvectors v_j, one `Vec` per eigenvalue (unit 2-norm, arbitrary complex phase).
+    pub vectors: Vec<Vec<Complex>>,
+}
+
+/// Eigenvalues and right eigenvectors of a general real square matrix (real Schur form and
+/// back-substitution). Returns `None` when the iteration fails or the result is not finite.
+pub fn general_eigen(a: &Matrix) -> Option<GeneralEigen> {
+    if a.rows != a.cols {
+        return None;
+    }
+    let evd = a.as_faer().eigen().ok()?;
+    let n = a.rows;
+    let (s, u) = (evd.S(), evd.U());
+    let values: Vec<Complex> = (0..n).map(|j| Complex { re: s[j].re, im: s[j].im }).collect();
+    let vectors: Vec<Vec<Complex>> =
+        (0..n).map(|j| (0..n).map(|i| Complex { re: u[(i, j)].re, im: u[(i, j)].im }).collect()).collect();
+    let finite = values.iter().chain(vectors.iter().flatten()).all(|z| z.re.is_finite() && z.im.is_finite());
+    finite.then_some(GeneralEigen { values, vectors })
+}
+
 #[allow(dead_code)]
 fn to_mat(a: &Matrix) -> Mat<f64> {
     Mat::from_fn(a.rows, a.cols, |i, j| a.get(i, j))
@@ -177,5 +223,19 @@ mod tests {
     fn singular_matrix_is_refused() {
         let a = Matrix::zeros(3, 3);
         assert!(Lu::new(&a).is_none());
+    }
+
+    #[test]
+    fn general_eigen_finds_a_rotation_pair() {
+        // [[0, 1], [-4, 0]] has eigenvalues ±2i (an undamped oscillator with ω = 2); exact in
+        // binary, so 1e-14 only allows for the Schur iteration's round-off.
+        let mut a = Matrix::zeros(2, 2);
+        a.set(0, 1, 1.0);
+        a.set(1, 0, -4.0);
+        let evd = general_eigen(&a).expect("converges");
+        let mut im: Vec<f64> = evd.values.iter().map(|z| z.im).collect();
+        im.sort_by(f64::total_cmp);
+        assert!((im[0] + 2.0).abs() < 1e-14 && (im[1] - 2.0).abs() < 1e-14);
+        assert!(evd.values.iter().all(|z| z.re.abs() < 1e-14));
     }
 }

@@ -66,7 +66,8 @@ impl PeriodicRun {
         let solution = PeriodicSolution::solve(&system)?;
         let fastest = system.rotors.iter().map(|r| r.ratio().abs()).fold(0.0, f64::max);
         let period_ratio = solution.period_s * fastest * system.input_speed_rad_per_s / std::f64::consts::TAU;
-        let samples = ((period_ratio * options.samples_per_fastest_period.max(4) as f64).ceil() as usize).max(16);
+        let samples =
+            ((period_ratio * options.samples_per_fastest_period.max(4) as f64).ceil() as usize).max(16);
         let (times_s, mesh_forces_n) = solution.sample_mesh_forces(1, samples);
         let mut sharing = LoadSharing::from_samples(&system, &times_s, &mesh_forces_n)?;
         let dt = solution.period_s / samples as f64;

@@ -1,14 +1,22 @@
-use epicyclic::assembly::assemble;
-use epicyclic::model::{preset, AnchorMode};
+use epicyclic::model::{preset, ErrorsSpec};
 #[test]
 fn scratch() {
-    for a in [AnchorMode::SunAnchored, AnchorMode::RingAnchored, AnchorMode::PaperCompat] {
+    for (e, eb, a) in [(6.0, 6.0, 6.0), (6.0,0.0,0.0), (0.0,0.0,6.0), (12.0,3.0,6.0)] {
         let mut spec = preset("paper").unwrap();
-        spec.anchor = a;
-        let s = assemble(&spec.validate().unwrap()).unwrap();
-        let n = s.dof_count();
-        let mut cnt = 0;
-        for i in 0..n { for j in 0..n { if s.stiffness.get(i,j).to_bits()!=s.stiffness.get(j,i).to_bits() {cnt+=1; if cnt<6 {println!("{i} {j} {:e} {:e}", s.stiffness.get(i,j), s.stiffness.get(j,i));}}}}
-        println!("{a:?} K asym {:e} count {cnt} max {:e}; C asym {:e}", s.stiffness.asymmetry(), s.stiffness.max_abs(), s.damping.asymmetry());
+        spec.errors = ErrorsSpec::zero();
+        spec.supports.sun.radial_n_per_m = 0.0;
+        spec.supports.sun.axial_n_per_m = Some(2e13);
+        spec.errors.sun.eccentricity_um = e; spec.errors.sun.runout_um = eb; spec.errors.sun.installation_um = a;
+        spec.errors.sun.eccentricity_phase_rad = 0.5; spec.errors.sun.installation_phase_rad = 0.5;
+        let run = epicyclic::PeriodicRun::new(&spec).unwrap();
+        for s in &run.sharing.stages { println!("sun {e} {eb} {a}: {:e} {:e}", s.lsc-1.0, s.star_min.iter().cloned().fold(9.0,f64::min)-1.0); }
+        let mut spec = preset("paper").unwrap();
+        spec.errors = ErrorsSpec::zero();
+        spec.supports.ring.radial_n_per_m = 0.0;
+        spec.supports.ring.axial_n_per_m = Some(1e13);
+        spec.errors.ring.eccentricity_um = e; spec.errors.ring.runout_um = eb; spec.errors.ring.installation_um = a;
+        spec.errors.ring.eccentricity_phase_rad = 0.5; spec.errors.ring.installation_phase_rad = 0.5;
+        let run = epicyclic::PeriodicRun::new(&spec).unwrap();
+        for s in &run.sharing.stages { println!("ring {e} {eb} {a}: {:e} {:e}", s.lsc-1.0, s.star_min.iter().cloned().fold(9.0,f64::min)-1.0); }
     }
 }

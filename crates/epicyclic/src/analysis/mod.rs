@@ -124,7 +124,11 @@ impl LoadSharing {
     }
 }
 
-fn stage_sharing(stage: &crate::assembly::Stage, times: &[f64], forces: &[Vec<f64>]) -> Result<StageSharing, AnalysisError> {
+fn stage_sharing(
+    stage: &crate::assembly::Stage,
+    times: &[f64],
+    forces: &[Vec<f64>],
+) -> Result<StageSharing, AnalysisError> {
     let n = stage.meshes.len();
     let mut star_max = vec![f64::NEG_INFINITY; n];
     let mut star_min = vec![f64::INFINITY; n];

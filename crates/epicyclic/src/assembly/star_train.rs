@@ -132,9 +132,17 @@ fn couplings(train: &GearTrain, l: &Layout) -> Vec<Element> {
     (0..l.n)
         .map(|i| {
             let rho = train.small_stars[i].base_radius_m / train.large_stars[i].base_radius_m;
-            let g = SparseVector { entries: vec![(Layout::dof(l.p1(i), 0), -1.0), (Layout::dof(l.p2(i), 0), rho)] };
+            let g = SparseVector {
+                entries: vec![(Layout::dof(l.p1(i), 0), -1.0), (Layout::dof(l.p2(i), 0), rho)],
+            };
             let c = &train.coupling;
-            spring(format!("coupling star {}", i + 1), ElementKind::Coupling, g, c.stiffness_n_per_m, c.damping_ns_per_m)
+            spring(
+                format!("coupling star {}", i + 1),
+                ElementKind::Coupling,
+                g,
+                c.stiffness_n_per_m,
+                c.damping_ns_per_m,
+            )
         })
         .collect()
 }
@@ -157,8 +165,18 @@ fn anchors(train: &GearTrain, l: &Layout) -> Vec<Element> {
                 shaft("torsional spring sun", SUN, s.output.stiffness_n_per_m, 0.0),
             ];
             for i in 0..l.n {
-                v.push(shaft(&format!("torsional spring p1_{}", i + 1), l.p1(i), s.star_stiffness_n_per_m, 0.0));
-                v.push(shaft(&format!("torsional spring p2_{}", i + 1), l.p2(i), s.star_stiffness_n_per_m, 0.0));
+                v.push(shaft(
+                    &format!("torsional spring p1_{}", i + 1),
+                    l.p1(i),
+                    s.star_stiffness_n_per_m,
+                    0.0,
+                ));
+                v.push(shaft(
+                    &format!("torsional spring p2_{}", i + 1),
+                    l.p2(i),
+                    s.star_stiffness_n_per_m,
+                    0.0,
+                ));
             }
             v
         }
@@ -226,7 +244,14 @@ fn meshes(train: &GearTrain, l: &Layout) -> Vec<Mesh> {
 
 /// §5.2: σ × the vector errors of both bodies through their (g_x, g_y), plus c_k times the
 /// constant pitch and profile errors of both bodies, plus the direct offset e^add.
-fn mesh_error(train: &GearTrain, l: &Layout, stage: usize, star: usize, sides: [(usize, f64, f64); 2], c: f64) -> MeshError {
+fn mesh_error(
+    train: &GearTrain,
+    l: &Layout,
+    stage: usize,
+    star: usize,
+    sides: [(usize, f64, f64); 2],
+    c: f64,
+) -> MeshError {
     let all = models(train);
     let rotor_of = |b: usize| match b {
         RING => 0,
@@ -267,6 +292,8 @@ fn stages(train: &GearTrain) -> Vec<Stage> {
     };
     vec![
         Stage { name: "stage 1 (ring–small stars)".into(), meshes: (0..n).collect(), nominal_force_n: f1 },
-        Stage { name: "stage 2 (large stars–sun)".into(), meshes: (n..2 * n).collect(), nominal_force_n: f2 },
+        Stage {
+            name: "stage 2 (large stars–sun)".into(), meshes: (n..2 * n).collect(), nominal_force_n: f2
+        },
     ]
 }

@@ -88,8 +88,7 @@ impl MeshGeometry {
     /// Overlap ratio ε_β = b sin β / (π m_n), the same for both flanks.
     pub fn overlap_ratio(&self) -> f64 {
         let form = self.inner.form;
-        self.face_width_m * form.helix_angle_rad.sin()
-            / (std::f64::consts::PI * form.normal_module_m)
+        self.face_width_m * form.helix_angle_rad.sin() / (std::f64::consts::PI * form.normal_module_m)
     }
 
     /// Total contact ratio ε_γ = ε_α + ε_β of one flank.

@@ -68,9 +68,7 @@ impl ToothForm {
 
     /// Transverse base pitch of one flank, `p_bt = π m_t cos α_t` [m].
     pub fn transverse_base_pitch_m(&self, flank: Flank) -> f64 {
-        std::f64::consts::PI
-            * self.transverse_module_m()
-            * self.transverse_pressure_angle_rad(flank).cos()
+        std::f64::consts::PI * self.transverse_module_m() * self.transverse_pressure_angle_rad(flank).cos()
     }
 
     /// Normal base pitch of one flank, `p_bn = p_bt cos β_b` [m].

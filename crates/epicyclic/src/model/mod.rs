@@ -97,7 +97,12 @@ impl TrainSpec {
         fill(&mut out.bodies.sun, &train.sun);
         fill(&mut out.bodies.small_star, &train.small_stars[0]);
         fill(&mut out.bodies.large_star, &train.large_stars[0]);
-        for s in [&mut out.supports.ring, &mut out.supports.sun, &mut out.supports.small_star, &mut out.supports.large_star] {
+        for s in [
+            &mut out.supports.ring,
+            &mut out.supports.sun,
+            &mut out.supports.small_star,
+            &mut out.supports.large_star,
+        ] {
             s.axial_n_per_m = Some(s.axial_n_per_m.unwrap_or(s.radial_n_per_m));
         }
         let e = &mut out.errors;

@@ -15,7 +15,8 @@ impl TrainSpec {
         let mut root: Table = toml::from_str(&text).map_err(|e| fail(e.to_string()))?;
         let new_value = parse_value(value);
         set_path(&mut root, path, new_value).map_err(fail)?;
-        let spec: TrainSpec = Value::Table(root).try_into().map_err(|e: toml::de::Error| fail(e.to_string()))?;
+        let spec: TrainSpec =
+            Value::Table(root).try_into().map_err(|e: toml::de::Error| fail(e.to_string()))?;
         Ok(spec)
     }
 
@@ -73,10 +74,14 @@ fn set_path(root: &mut Table, path: &str, value: Value) -> Result<(), String> {
                 let array = match entry {
                     Value::Array(a) => a,
                     // a per-star scalar becomes a list when one element is set
-                    _ => return Err(format!("`{key}` is not a list; give the whole list, e.g. {key}=[1,2,3]")),
+                    _ => {
+                        return Err(format!("`{key}` is not a list; give the whole list, e.g. {key}=[1,2,3]"))
+                    }
                 };
                 let len = array.len();
-                array.get_mut(i).ok_or_else(|| format!("index {i} out of range for `{key}` (length {len})"))?
+                array
+                    .get_mut(i)
+                    .ok_or_else(|| format!("index {i} out of range for `{key}` (length {len})"))?
             }
         };
         if last {

@@ -114,7 +114,12 @@ fn per_star_list_of_the_wrong_length_is_rejected() {
 
 #[test]
 fn non_finite_values_never_pass_validation() {
-    for path in ["operating.input_speed_rpm", "supports.sun.radial_n_per_m", "errors.ring.profile_um", "coupling.stiffness_n_per_m"] {
+    for path in [
+        "operating.input_speed_rpm",
+        "supports.sun.radial_n_per_m",
+        "errors.ring.profile_um",
+        "coupling.stiffness_n_per_m",
+    ] {
         let spec = TrainSpec::default().with_override(path, "nan").expect("override");
         let m = message(&spec);
         assert!(m.starts_with(path), "{path}: {m}");

@@ -94,7 +94,12 @@ impl TrainSpec {
                 "teeth",
                 format!(
                     "ring {} − small_star {} vs large_star {} + sun {} (a1 = {:.6} mm, a2 = {:.6} mm)",
-                    t.ring, t.small_star, t.large_star, t.sun, a1 / MM, a2 / MM
+                    t.ring,
+                    t.small_star,
+                    t.large_star,
+                    t.sun,
+                    a1 / MM,
+                    a2 / MM
                 ),
                 "compound stars must be coaxial: z_ring − z_small_star = z_large_star + z_sun",
             ));
@@ -164,13 +169,19 @@ impl TrainSpec {
 
     fn check_teeth(&self) -> Result<(), ModelError> {
         let t = &self.teeth;
-        for (name, z) in [("ring", t.ring), ("small_star", t.small_star), ("large_star", t.large_star), ("sun", t.sun)] {
+        for (name, z) in
+            [("ring", t.ring), ("small_star", t.small_star), ("large_star", t.large_star), ("sun", t.sun)]
+        {
             if z < 8 {
                 return Err(invalid(&format!("teeth.{name}"), z, "must be at least 8 teeth"));
             }
         }
         if t.ring <= t.small_star {
-            return Err(invalid("teeth.ring", t.ring, format!("must exceed teeth.small_star = {}", t.small_star)));
+            return Err(invalid(
+                "teeth.ring",
+                t.ring,
+                format!("must exceed teeth.small_star = {}", t.small_star),
+            ));
         }
         Ok(())
     }
@@ -179,12 +190,28 @@ impl TrainSpec {
         let t = &self.tooth;
         let module = positive("tooth.module_mm", t.module_mm, "mm")? * MM;
         let helix = in_open_range("tooth.helix_angle_deg", t.helix_angle_deg, "deg", -1e-300, 45.0)?;
-        let drive = in_open_range(&format!("{stage}.drive_pressure_angle_deg"), s.drive_pressure_angle_deg, "deg", 0.0, 60.0)?;
-        let coast = in_open_range(&format!("{stage}.coast_pressure_angle_deg"), s.coast_pressure_angle_deg, "deg", 0.0, 60.0)?;
+        let drive = in_open_range(
+            &format!("{stage}.drive_pressure_angle_deg"),
+            s.drive_pressure_angle_deg,
+            "deg",
+            0.0,
+            60.0,
+        )?;
+        let coast = in_open_range(
+            &format!("{stage}.coast_pressure_angle_deg"),
+            s.coast_pressure_angle_deg,
+            "deg",
+            0.0,
+            60.0,
+        )?;
         let addendum = positive("tooth.addendum_coeff", t.addendum_coeff, "")?;
         let dedendum = positive("tooth.dedendum_coeff", t.dedendum_coeff, "")?;
         if dedendum <= addendum {
-            return Err(invalid("tooth.dedendum_coeff", dedendum, format!("must exceed tooth.addendum_coeff = {addendum} (root clearance)")));
+            return Err(invalid(
+                "tooth.dedendum_coeff",
+                dedendum,
+                format!("must exceed tooth.addendum_coeff = {addendum} (root clearance)"),
+            ));
         }
         Ok(ToothForm {
             normal_module_m: module,
@@ -215,22 +242,30 @@ impl TrainSpec {
                 Flank::Coast => (format!("{stage}.coast_pressure_angle_deg"), format!("{f}°")),
             }
         };
-        let mesh = MeshGeometry::new(kind, outer, inner, centre_distance_m, face_width_m)
-            .ok_or_else(|| invalid(&angle_path, "", "no working pressure angle exists at this centre distance"))?;
+        let mesh =
+            MeshGeometry::new(kind, outer, inner, centre_distance_m, face_width_m).ok_or_else(|| {
+                invalid(&angle_path, "", "no working pressure angle exists at this centre distance")
+            })?;
         for (gear, name) in [outer, inner].into_iter().zip(gear_names(kind)) {
             match gear.tip_thickness_m() {
                 None => {
                     let (p, v) = value(Flank::Drive);
-                    return Err(invalid(&p, v, format!("the {name} tip lies inside a base circle: no involute at the tip")));
+                    return Err(invalid(
+                        &p,
+                        v,
+                        format!("the {name} tip lies inside a base circle: no involute at the tip"),
+                    ));
                 }
                 Some(s) if s <= 0.0 => {
                     let (p, v) = value(Flank::Drive);
-                    return Err(invalid(&p, v, format!("the {name} teeth are pointed (tip thickness {:.3} mm); must be > 0", s / MM)));
+                    return Err(invalid(
+                        &p,
+                        v,
+                        format!("the {name} teeth are pointed (tip thickness {:.3} mm); must be > 0", s / MM),
+                    ));
                 }
-                Some(s) if s < 0.25 * gear.form.normal_module_m => warnings.push(format!(
-                    "{stage}: the {name} tip thickness {:.3} mm is below 0.25 m_n",
-                    s / MM
-                )),
+                Some(s) if s < 0.25 * gear.form.normal_module_m => warnings
+                    .push(format!("{stage}: the {name} tip thickness {:.3} mm is below 0.25 m_n", s / MM)),
                 Some(_) => {}
             }
         }
@@ -247,15 +282,20 @@ impl TrainSpec {
             let eps = mesh.flank(flank).transverse_contact_ratio;
             if !(eps >= 1.0) {
                 let (p, v) = value(flank);
-                return Err(invalid(&p, v, format!("transverse contact ratio {eps:.4} on this flank must be ≥ 1")));
+                return Err(invalid(
+                    &p,
+                    v,
+                    format!("transverse contact ratio {eps:.4} on this flank must be ≥ 1"),
+                ));
             }
         }
         Ok(mesh)
     }
 
     fn check_star_spacing(&self, angles: &[f64], a: f64, p1: &Gear, p2: &Gear) -> Result<(), ModelError> {
-        let clearance = non_negative("tooth.star_tip_clearance_modules", self.tooth.star_tip_clearance_modules, "")?
-            * p1.form.normal_module_m;
+        let clearance =
+            non_negative("tooth.star_tip_clearance_modules", self.tooth.star_tip_clearance_modules, "")?
+                * p1.form.normal_module_m;
         let mut sorted: Vec<f64> = angles.iter().map(|a| a.rem_euclid(std::f64::consts::TAU)).collect();
         sorted.sort_by(f64::total_cmp);
         let gaps = sorted.windows(2).map(|w| w[1] - w[0]);
@@ -265,7 +305,11 @@ impl TrainSpec {
         let needed = 2.0 * p1.tip_radius_m().max(p2.tip_radius_m()) + clearance;
         if spacing <= needed {
             let path = if self.star_angles_deg.is_some() { "star_angles_deg" } else { "stars" };
-            let value = if self.star_angles_deg.is_some() { format!("{:?}", self.star_angles_deg) } else { self.stars.to_string() };
+            let value = if self.star_angles_deg.is_some() {
+                format!("{:?}", self.star_angles_deg)
+            } else {
+                self.stars.to_string()
+            };
             return Err(invalid(
                 path,
                 value,
@@ -279,28 +323,49 @@ impl TrainSpec {
         Ok(())
     }
 
-    fn stage_model(&self, stage: &str, s: &StageSpec, mesh: MeshGeometry, n: usize) -> Result<StageModel, ModelError> {
+    fn stage_model(
+        &self,
+        stage: &str,
+        s: &StageSpec,
+        mesh: MeshGeometry,
+        n: usize,
+    ) -> Result<StageModel, ModelError> {
         let extra = per_star(&format!("{stage}.extra_error_um"), &s.extra_error_um, n)?;
         for (i, v) in extra.iter().enumerate() {
             finite(&format!("{stage}.extra_error_um[{i}]"), *v, "µm")?;
         }
         Ok(StageModel {
             mesh,
-            stiffness_n_per_m: positive(&format!("{stage}.mesh_stiffness_n_per_m"), s.mesh_stiffness_n_per_m, "N/m")?,
-            damping_ns_per_m: non_negative(&format!("{stage}.mesh_damping_ns_per_m"), s.mesh_damping_ns_per_m, "N·s/m")?,
+            stiffness_n_per_m: positive(
+                &format!("{stage}.mesh_stiffness_n_per_m"),
+                s.mesh_stiffness_n_per_m,
+                "N/m",
+            )?,
+            damping_ns_per_m: non_negative(
+                &format!("{stage}.mesh_damping_ns_per_m"),
+                s.mesh_damping_ns_per_m,
+                "N·s/m",
+            )?,
             axial_sign: unit_sign(&format!("{stage}.axial_sign"), s.axial_sign)?,
             extra_error_m: extra.into_iter().map(|v| v * UM).collect(),
         })
     }
 
     /// Bodies in the order ring, sun, small stars, large stars.
-    fn bodies(&self, n: usize, gears: [Gear; 4], widths: [f64; 2]) -> Result<[Vec<BodyModel>; 4], ModelError> {
+    fn bodies(
+        &self,
+        n: usize,
+        gears: [Gear; 4],
+        widths: [f64; 2],
+    ) -> Result<[Vec<BodyModel>; 4], ModelError> {
         let [ring, sun, p1, p2] = gears;
         let m = &self.material;
         let rho = positive("material.density_kg_per_m3", m.density_kg_per_m3, "kg/m³")?;
         let kappa = in_open_range("material.bore_ratio", m.bore_ratio, "", -1e-300, 1.0)?;
-        let rim = positive("material.rim_thickness_modules", m.rim_thickness_modules, "")? * ring.form.normal_module_m;
-        let external = |g: &Gear, b| annulus_mass_properties(rho, g.pitch_radius_m(), kappa * g.pitch_radius_m(), b);
+        let rim = positive("material.rim_thickness_modules", m.rim_thickness_modules, "")?
+            * ring.form.normal_module_m;
+        let external =
+            |g: &Gear, b| annulus_mass_properties(rho, g.pitch_radius_m(), kappa * g.pitch_radius_m(), b);
         let geometric = [
             annulus_mass_properties(rho, ring.root_radius_m() + rim, ring.pitch_radius_m(), widths[0]),
             external(&sun, widths[1]),
@@ -308,8 +373,10 @@ impl TrainSpec {
             external(&p2, widths[1]),
         ];
         let names = ["ring", "sun", "small_star", "large_star"];
-        let overrides = [&self.bodies.ring, &self.bodies.sun, &self.bodies.small_star, &self.bodies.large_star];
-        let supports = [&self.supports.ring, &self.supports.sun, &self.supports.small_star, &self.supports.large_star];
+        let overrides =
+            [&self.bodies.ring, &self.bodies.sun, &self.bodies.small_star, &self.bodies.large_star];
+        let supports =
+            [&self.supports.ring, &self.supports.sun, &self.supports.small_star, &self.supports.large_star];
         let mut out: [Vec<BodyModel>; 4] = Default::default();
         for k in 0..4 {
             let gear = [ring, sun, p1, p2][k];
@@ -368,7 +435,11 @@ impl TrainSpec {
         Ok(Shafts {
             output: shaft("shafts.output_stiffness_n_per_m", s.output_stiffness_n_per_m, sun, sun_used)?,
             input: shaft("shafts.input_stiffness_n_per_m", s.input_stiffness_n_per_m, ring, ring_used)?,
-            star_stiffness_n_per_m: non_negative("shafts.star_stiffness_n_per_m", s.star_stiffness_n_per_m, "N/m")?,
+            star_stiffness_n_per_m: non_negative(
+                "shafts.star_stiffness_n_per_m",
+                s.star_stiffness_n_per_m,
+                "N/m",
+            )?,
         })
     }
 }

@@ -105,7 +105,11 @@ fn harmonic(system: &System, rotor: usize) -> Result<HarmonicResponse, SolveErro
         .meshes
         .iter()
         .map(|m| {
-            m.error.harmonics.iter().filter(|h| h.rotor == rotor).fold((0.0, 0.0), |a, h| (a.0 + h.re, a.1 + h.im))
+            m.error
+                .harmonics
+                .iter()
+                .filter(|h| h.rotor == rotor)
+                .fold((0.0, 0.0), |a, h| (a.0 + h.re, a.1 + h.im))
         })
         .collect();
     // F̂ = −Σ (k + iωc) P g

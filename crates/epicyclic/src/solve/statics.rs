@@ -17,20 +17,15 @@ pub struct StaticSolution {
 impl StaticSolution {
     /// Solves the static problem with the constant part of the errors.
     pub fn solve(system: &System) -> Result<Self, SolveError> {
-        let lu = Lu::new(&system.stiffness).ok_or_else(|| SolveError::Singular {
-            what: "stiffness".into(),
-            detail: String::new(),
-        })?;
+        let lu = Lu::new(&system.stiffness)
+            .ok_or_else(|| SolveError::Singular { what: "stiffness".into(), detail: String::new() })?;
         let mut q = system.load_vector();
         for mesh in &system.meshes {
             mesh.g.axpy(-mesh.stiffness_n_per_m * mesh.error.constant_m, &mut q);
         }
         lu.solve_in_place(&mut q);
-        let mesh_forces_n = system
-            .meshes
-            .iter()
-            .map(|m| m.stiffness_n_per_m * (m.g.dot(&q) + m.error.constant_m))
-            .collect();
+        let mesh_forces_n =
+            system.meshes.iter().map(|m| m.stiffness_n_per_m * (m.g.dot(&q) + m.error.constant_m)).collect();
         Ok(Self { displacements: q, mesh_forces_n })
     }
 }
