@@ -19,9 +19,10 @@ pub mod analysis;
 pub mod assembly;
 pub mod gear;
 pub mod math;
+pub mod mesh;
 pub mod modal;
 pub mod model;
 pub mod solve;
 
 mod run;
-pub use run::{Error, PeriodicRun, RunOptions};
+pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};

@@ -4,6 +4,9 @@
 //! factorisations are the right tool. The backend is `faer`; its types stay inside this module so
 //! the public API of the library only shows [`Matrix`] and plain slices.
 
+mod workspace;
+pub use workspace::LuWorkspace;
+
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 

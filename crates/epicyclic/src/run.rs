@@ -4,7 +4,10 @@
 use crate::analysis::{AnalysisError, LoadSharing};
 use crate::assembly::{assemble, AssemblyError, System};
 use crate::model::{GearTrain, ModelError, TrainSpec};
-use crate::solve::{PeriodicSolution, SolveError};
+use crate::model::IntegratorKind;
+use crate::solve::{
+    simulate, IntegrationError, Method, Observer, PeriodicSolution, RunOutcome, SimConfig, SolveError, Trajectory,
+};
 
 /// Any error of the pipeline.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -21,6 +24,9 @@ pub enum Error {
     /// Load sharing undefined.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// Time integration failed.
+    #[error(transparent)]
+    Integration(#[from] IntegrationError),
 }
 
 /// Sampling of the steady state.
@@ -65,7 +71,7 @@ impl PeriodicRun {
         let system = assemble(&train)?;
         let solution = PeriodicSolution::solve(&system)?;
         let fastest = system.rotors.iter().map(|r| r.ratio().abs()).fold(0.0, f64::max);
-        let period_ratio = solution.period_s * fastest * system.input_speed_rad_per_s / std::f64::consts::TAU;
+        let period_ratio = solution.period_s * fastest * system.drive.speed_rad_per_s / std::f64::consts::TAU;
         let samples =
             ((period_ratio * options.samples_per_fastest_period.max(4) as f64).ceil() as usize).max(16);
         let (times_s, mesh_forces_n) = solution.sample_mesh_forces(1, samples);
@@ -74,4 +80,54 @@ impl PeriodicRun {
         sharing.refine(&system, dt, |t, out| solution.mesh_forces_into(t, out));
         Ok(Self { train, system, solution, times_s, mesh_forces_n, sharing })
     }
+}
+
+/// The time-integration request that the model's `[simulation]` settings describe: integrate
+/// from 0 to the end of the load-sharing window with the chosen method.
+pub fn sim_config(train: &GearTrain) -> SimConfig {
+    let s = &train.simulation;
+    let method = match s.method {
+        IntegratorKind::Hht => Method::Hht { dt_s: s.dt_s, alpha: s.hht_alpha },
+        IntegratorKind::DormandPrince => {
+            Method::DormandPrince { rtol: s.rtol, atol: s.atol, fixed_step_s: None, max_step_s: None }
+        }
+    };
+    SimConfig { method, t_end_s: s.window_s.1, output_dt_s: s.output_dt_s, initial: s.initial, min_step_s: 1e-12 }
+}
+
+/// One time-integration run and its load sharing over the window.
+#[derive(Debug, Clone)]
+pub struct SimulationRun {
+    /// The validated model.
+    pub train: GearTrain,
+    /// The assembled system.
+    pub system: System,
+    /// The request that was run.
+    pub config: SimConfig,
+    /// Stop reason and statistics.
+    pub outcome: RunOutcome,
+    /// Mesh forces from the window start on.
+    pub trajectory: Trajectory,
+    /// Load sharing over the window (samples with t₀ ≤ t < t₁), or why it is undefined.
+    pub sharing: Result<LoadSharing, AnalysisError>,
+}
+
+impl SimulationRun {
+    /// Integrates `train` with `config`, also feeding every sample to `observer`; the window is
+    /// `train.simulation.window_s`.
+    pub fn new(train: GearTrain, config: SimConfig, observer: &mut dyn Observer) -> Result<Self, Error> {
+        let system = assemble(&train)?;
+        let (t0, t1) = train.simulation.window_s;
+        let mut trajectory = Trajectory::from_time(t0);
+        let outcome = simulate(&system, &config, &mut (&mut trajectory, observer))?;
+        let sharing = window_sharing(&system, &trajectory, t1);
+        Ok(Self { train, system, config, outcome, trajectory, sharing })
+    }
+}
+
+/// Load sharing of the samples with t < t₁ (the window's end point is excluded so that means over
+/// whole periods of uniform samples are exact).
+fn window_sharing(system: &System, trajectory: &Trajectory, t1: f64) -> Result<LoadSharing, AnalysisError> {
+    let end = trajectory.times_s.iter().position(|&t| t >= t1 * (1.0 - 1e-12)).unwrap_or(trajectory.times_s.len());
+    LoadSharing::from_samples(system, &trajectory.times_s[..end], &trajectory.mesh_forces_n[..end])
 }

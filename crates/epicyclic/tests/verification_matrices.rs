@@ -41,8 +41,10 @@ fn max_abs(v: &[f64]) -> f64 {
 }
 
 // O1: K and C are assembled only from k g gᵀ terms (§4.1), so they must be *exactly* symmetric,
-// bit for bit, in every anchor mode. Tolerance 0 because any asymmetry is an assembly bug, not
-// round-off (each product g_i g_j is formed once per pair).
+// bit for bit, in every anchor mode: ‖K − Kᵀ‖_max = 0. Tolerance 0 because symmetric assembly
+// makes the (i, j) and (j, i) entries the same sums of the same products in the same order.
+// (This test caught `s * gi * gj`, which evaluates (s·g_i)·g_j for (i, j) but (s·g_j)·g_i for
+// (j, i) and differed in the last bit; `add_outer` now forms s·(g_i·g_j).)
 #[test]
 fn stiffness_and_damping_matrices_are_exactly_symmetric() {
     for anchor in ANCHORS {
@@ -53,7 +55,12 @@ fn stiffness_and_damping_matrices_are_exactly_symmetric() {
             assert_eq!((m.rows(), m.cols()), (n, n));
             for i in 0..n {
                 for j in 0..n {
-                    assert_eq!(m.get(i, j).to_bits(), m.get(j, i).to_bits(), "{anchor:?}: {name}[{i},{j}] ≠ {name}[{j},{i}]");
+                    let (a, b) = (m.get(i, j), m.get(j, i));
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "{anchor:?}: {name}[{i},{j}] = {a:e} ≠ {name}[{j},{i}] = {b:e}"
+                    );
                 }
             }
             assert_eq!(m.asymmetry(), 0.0, "{anchor:?}: {name}");
@@ -73,7 +80,12 @@ fn mass_matrix_is_diagonal_with_positive_body_masses() {
             let m = &system.mass[body.first_dof..body.first_dof + 4];
             assert!(body.mass_kg.is_finite() && body.mass_kg > 0.0, "{}", body.name);
             assert!(body.torsional_mass_kg.is_finite() && body.torsional_mass_kg > 0.0, "{}", body.name);
-            assert_eq!(m, [body.torsional_mass_kg, body.mass_kg, body.mass_kg, body.mass_kg], "{}", body.name);
+            assert_eq!(
+                m,
+                [body.torsional_mass_kg, body.mass_kg, body.mass_kg, body.mass_kg],
+                "{}",
+                body.name
+            );
         }
     }
 }
@@ -121,7 +133,7 @@ fn default_stiffness_condition_number_is_about_1_3e4() {
 // distinct per-star errors so every harmonic and constant term is exercised.
 #[test]
 fn residual_form_with_linear_law_equals_matrix_form() {
-    let mut rng = SplitMix64(0x5eed_0f_0b1b);
+    let mut rng = SplitMix64(0x5eed_f0b1);
     for anchor in ANCHORS {
         let mut spec = paper_with(anchor);
         spec.errors.small_star.eccentricity_um = PerStar::Each(vec![6.0, 2.0, 9.0]);

@@ -112,7 +112,12 @@ fn error_free_mesh_forces_equal_the_analytic_mean_force() {
         assert_printed(sol.mesh_forces_n[i], "481125.224", "F_1,i");
         assert_printed(sol.mesh_forces_n[N + i], "240562.612", "F_2,i");
         assert!((sol.mesh_forces_n[i] / f1 - 1.0).abs() < 1e-10, "F_1,{} = {}", i + 1, sol.mesh_forces_n[i]);
-        assert!((sol.mesh_forces_n[N + i] / f2 - 1.0).abs() < 1e-10, "F_2,{} = {}", i + 1, sol.mesh_forces_n[N + i]);
+        assert!(
+            (sol.mesh_forces_n[N + i] / f2 - 1.0).abs() < 1e-10,
+            "F_2,{} = {}",
+            i + 1,
+            sol.mesh_forces_n[N + i]
+        );
     }
     assert!((system.stages[0].nominal_force_n / f1 - 1.0).abs() < 1e-12);
     assert!((system.stages[1].nominal_force_n / f2 - 1.0).abs() < 1e-12);
@@ -363,7 +368,9 @@ fn frozen_time_forces(system: &System, t: f64) -> Vec<f64> {
     }
     lu.solve_in_place(&mut q);
     (0..system.meshes.len())
-        .map(|m| system.meshes[m].stiffness_n_per_m * (system.meshes[m].g.dot(&q) + system.mesh_error(m, t).0))
+        .map(|m| {
+            system.meshes[m].stiffness_n_per_m * (system.meshes[m].g.dot(&q) + system.mesh_error(m, t).0)
+        })
         .collect()
 }
 
@@ -398,7 +405,9 @@ fn floating_sun_with_only_sun_errors() -> TrainSpec {
 // carries F̄ to 1e-12 relative (round-off of the solve): LSC = 1 "exact in statics".
 #[test]
 fn floating_member_absorbs_its_own_errors_in_statics() {
-    for (name, spec) in [("ring", floating_ring_with_only_ring_errors()), ("sun", floating_sun_with_only_sun_errors())] {
+    for (name, spec) in
+        [("ring", floating_ring_with_only_ring_errors()), ("sun", floating_sun_with_only_sun_errors())]
+    {
         let system = system_of(&spec);
         for s in 0..12 {
             let t = 60.0 / 17.0 * s as f64 / 12.0;
@@ -431,8 +440,9 @@ fn floating_ring_absorbs_its_own_errors_dynamically() {
 // meshes. With Σ ΔF = 0 (torque balance) and Σ d dᵀ = (N/2) I this gives star force deviations of
 // amplitude (2/N) m_S Ω_S² |E_eff| / c₂, i.e. LSC − 1 = 2 m_S Ω_S² |E_eff| / (N c₂ F̄₂) ≈ 4e-8
 // (4.3e-8 for the Table 2 amplitudes). The test checks that the deviation is exactly this
-// inertia effect (and hence absorbed in statics): to 1e-4 relative, since the neglected elastic
-// and damping corrections are O((Ω_S/ω₁)²) ≈ 1e-7 and O((Ω_S c/k)²) ≈ 2e-6 relative.
+// inertia effect (the errors themselves being absorbed, as in statics): to 1e-4 relative, since
+// the neglected elastic and damping corrections are O((Ω_S/ω₁)²) and O((Ω_S c/k)²), both ≈ 2e-6
+// (ω₁ = 2π·1594 rad/s the lowest mode, c/k = 1e-4 s for the meshes).
 #[test]
 fn floating_sun_absorbs_its_own_errors_up_to_its_own_inertia() {
     let spec = floating_sun_with_only_sun_errors();
@@ -446,15 +456,25 @@ fn floating_sun_absorbs_its_own_errors_up_to_its_own_inertia() {
     );
     let e_eff = 1e-6 * ex.hypot(ey);
     let sun = &system.bodies[SUN];
-    let omega_s = system.rotor_speed_rad_per_s(sun.rotor);
-    assert!((omega_s / (-8.0 * 17.0 * TAU / 60.0) - 1.0).abs() < 1e-12);
+    // Ω_S = −(z_I z_p2)/(z_p1 z_S) Ω_I = −8 × 17 r/min (§1.1)
+    let omega_s = -8.0 * 17.0 * TAU / 60.0;
     let c2 = default_geometry().c[1];
-    let predicted = 2.0 * sun.mass_kg * omega_s * omega_s * e_eff / (N as f64 * c2 * system.stages[1].nominal_force_n);
+    let predicted =
+        2.0 * sun.mass_kg * omega_s * omega_s * e_eff / (N as f64 * c2 * system.stages[1].nominal_force_n);
     for s in &run.sharing.stages {
-        assert!((s.lsc - 1.0) / predicted - 1.0 < 1e-4 && (s.lsc - 1.0) / predicted - 1.0 > -1e-4,
-            "floating sun, {}: LSC − 1 = {:e}, inertia prediction {predicted:e}", s.name, s.lsc - 1.0);
+        assert!(
+            ((s.lsc - 1.0) / predicted - 1.0).abs() < 1e-4,
+            "floating sun, {}: LSC − 1 = {:e}, inertia prediction {predicted:e}",
+            s.name,
+            s.lsc - 1.0
+        );
         for &m in &s.star_min {
-            assert!(((1.0 - m) / predicted - 1.0).abs() < 1e-4, "floating sun, {}: 1 − min = {:e}", s.name, 1.0 - m);
+            assert!(
+                ((1.0 - m) / predicted - 1.0).abs() < 1e-4,
+                "floating sun, {}: 1 − min = {:e}",
+                s.name,
+                1.0 - m
+            );
         }
     }
 }

@@ -8,15 +8,21 @@
 //! structural elements, meshes, loads and rotating frames, so other train layouts assemble into
 //! the same type.
 
+mod drive;
+mod evaluate;
 mod excitation;
 mod sparse;
 mod star_train;
+
+pub use drive::Drive;
+pub use evaluate::Evaluator;
 pub use star_train::assemble;
 
 pub use excitation::{Harmonic, MeshError, Rotor};
 pub use sparse::SparseVector;
 
 use crate::math::Matrix;
+use crate::mesh::{MeshLaw, StiffnessVariation};
 
 /// Local DOF order within a body.
 pub const LOCAL_DOFS: [&str; 4] = ["u", "x", "y", "z"];
@@ -98,6 +104,17 @@ pub struct Mesh {
     pub error: MeshError,
     /// Torque this mesh's force applies to the output member per newton [m] (0 for stage 1).
     pub output_arm_m: f64,
+    /// Force law.
+    pub law: MeshLaw,
+    /// Time variation of the stiffness.
+    pub variation: StiffnessVariation,
+}
+
+impl Mesh {
+    /// True for a linear law with constant stiffness (the matrix form is exact).
+    pub fn is_linear_time_invariant(&self) -> bool {
+        self.law.is_linear() && self.variation.is_constant()
+    }
 }
 
 /// A constant generalised force on one DOF (a torque T on body j enters as T / r_bj on u_j).
@@ -137,8 +154,8 @@ pub struct System {
     pub loads: Vec<Load>,
     /// Rotating frames; rotor 0 is the input member.
     pub rotors: Vec<Rotor>,
-    /// Input speed Ω_I [rad/s] (rotor 0).
-    pub input_speed_rad_per_s: f64,
+    /// Input speed and torque time histories (rotor 0 is driven by it).
+    pub drive: Drive,
     /// Structural stiffness K_s [N/m].
     pub stiffness_structural: Matrix,
     /// Structural damping C_s [N·s/m].
@@ -172,14 +189,25 @@ impl System {
         format!("{}_{}", LOCAL_DOFS[i % 4], body.name)
     }
 
-    /// Nominal rotation angle of rotor `r` at time t [rad] (constant speed: Θ = ρ Ω_I t).
+    /// Nominal rotation angle of rotor `r` at time t [rad]: Θ_r = ρ_r Θ_I(t) (§1.2).
     pub fn rotor_angle_rad(&self, r: usize, t: f64) -> f64 {
-        self.rotors[r].ratio() * self.input_speed_rad_per_s * t
+        self.rotors[r].ratio() * self.drive.input_angle_rad(t)
     }
 
-    /// Speed of rotor `r` [rad/s].
-    pub fn rotor_speed_rad_per_s(&self, r: usize) -> f64 {
-        self.rotors[r].ratio() * self.input_speed_rad_per_s
+    /// Nominal speed of rotor `r` at time t [rad/s].
+    pub fn rotor_speed_rad_per_s(&self, r: usize, t: f64) -> f64 {
+        self.rotors[r].ratio() * self.drive.input_speed_rad_per_s(t)
+    }
+
+    /// Steady speed of rotor `r` after any ramp [rad/s].
+    pub fn rotor_steady_speed_rad_per_s(&self, r: usize) -> f64 {
+        self.rotors[r].ratio() * self.drive.speed_rad_per_s
+    }
+
+    /// True when every mesh is linear with constant stiffness and nothing ramps: the exact
+    /// periodic solution applies.
+    pub fn is_linear_time_invariant(&self) -> bool {
+        self.meshes.iter().all(Mesh::is_linear_time_invariant) && self.drive.is_steady()
     }
 
     /// Error e_m(t) [m] and its rate ė_m(t) [m/s] of mesh `m`.
@@ -189,14 +217,14 @@ impl System {
         let mut de = 0.0;
         for h in &err.harmonics {
             let (s, c) = self.rotor_angle_rad(h.rotor, t).sin_cos();
-            let w = self.rotor_speed_rad_per_s(h.rotor);
+            let w = self.rotor_speed_rad_per_s(h.rotor, t);
             e += h.re * s + h.im * c;
             de += w * (h.re * c - h.im * s);
         }
         (e, de)
     }
 
-    /// F0: the constant external loads as a dense vector [N].
+    /// F0: the steady external loads (after any ramp) as a dense vector [N].
     pub fn load_vector(&self) -> Vec<f64> {
         let mut f = vec![0.0; self.dof_count()];
         for l in &self.loads {
@@ -205,12 +233,18 @@ impl System {
         f
     }
 
-    /// F(t) = F0 − Σ_m (k_m e_m + c_m ė_m) g_m, written into `out`.
+    /// F0(t) with the torque ramp, added into `out` [N].
+    pub fn add_loads(&self, t: f64, out: &mut [f64]) {
+        let s = self.drive.torque_factor(t);
+        for l in &self.loads {
+            out[l.dof] += s * l.force_n;
+        }
+    }
+
+    /// F(t) = F0(t) − Σ_m (k_m e_m + c_m ė_m) g_m with the mean stiffnesses, written into `out`.
     pub fn excitation_into(&self, t: f64, out: &mut [f64]) {
         out.iter_mut().for_each(|v| *v = 0.0);
-        for l in &self.loads {
-            out[l.dof] += l.force_n;
-        }
+        self.add_loads(t, out);
         for (m, mesh) in self.meshes.iter().enumerate() {
             let (e, de) = self.mesh_error(m, t);
             mesh.g.axpy(-(mesh.stiffness_n_per_m * e + mesh.damping_ns_per_m * de), out);
@@ -224,28 +258,42 @@ impl System {
         (g.dot(q) + e, g.dot(v) + de)
     }
 
-    /// Linear dynamic mesh force F = k δ + c δ̇ [N] of every mesh, written into `out`.
-    pub fn mesh_forces_into(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
-        for (m, mesh) in self.meshes.iter().enumerate() {
-            let (d, dd) = self.mesh_deflection(m, q, v, t);
-            out[m] = mesh.stiffness_n_per_m * d + mesh.damping_ns_per_m * dd;
+    /// Stiffness factor k(t)/k̄ of mesh `m` at time t (§6).
+    pub fn stiffness_factor(&self, m: usize, t: f64) -> f64 {
+        let v = &self.meshes[m].variation;
+        if v.is_constant() {
+            1.0
+        } else {
+            v.factor(v.tau(self.rotor_angle_rad(v.rotor, t)))
         }
     }
 
-    /// Residual R(q, q̇, t) = F0 − C_s q̇ − K_s q − Σ_m F_m(δ_m, δ̇_m) g_m with the linear mesh law
-    /// (§4.7), written into `out`. Equals F(t) − C q̇ − K q to round-off.
+    /// Dynamic mesh force F(δ, δ̇, t) [N] of mesh `m` by its law (§7).
+    pub fn mesh_force(&self, m: usize, q: &[f64], v: &[f64], t: f64) -> f64 {
+        let mesh = &self.meshes[m];
+        let (d, dd) = self.mesh_deflection(m, q, v, t);
+        let kf = self.stiffness_factor(m, t);
+        mesh.law.force(d, dd, mesh.stiffness_n_per_m, mesh.damping_ns_per_m, kf).force_n
+    }
+
+    /// Dynamic mesh force of every mesh, written into `out` [N].
+    pub fn mesh_forces_into(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64]) {
+        for (m, o) in out.iter_mut().enumerate().take(self.meshes.len()) {
+            *o = self.mesh_force(m, q, v, t);
+        }
+    }
+
+    /// Residual R(q, q̇, t) = F0(t) − C_s q̇ − K_s q − Σ_m F_m(δ_m, δ̇_m, t) g_m (§4.7), written into
+    /// `out`. With the linear law and constant stiffness it equals F(t) − C q̇ − K q to round-off.
     pub fn residual_into(&self, q: &[f64], v: &[f64], t: f64, out: &mut [f64], scratch: &mut [f64]) {
         self.stiffness_structural.mul_vec_into(q, out);
         self.damping_structural.mul_vec_into(v, scratch);
         for (o, s) in out.iter_mut().zip(scratch.iter()) {
             *o = -*o - s;
         }
-        for l in &self.loads {
-            out[l.dof] += l.force_n;
-        }
+        self.add_loads(t, out);
         for (m, mesh) in self.meshes.iter().enumerate() {
-            let (d, dd) = self.mesh_deflection(m, q, v, t);
-            mesh.g.axpy(-(mesh.stiffness_n_per_m * d + mesh.damping_ns_per_m * dd), out);
+            mesh.g.axpy(-self.mesh_force(m, q, v, t), out);
         }
     }
 

@@ -32,7 +32,7 @@ impl SparseVector {
     pub fn add_outer(&self, s: f64, a: &mut Matrix) {
         for &(i, gi) in &self.entries {
             for &(j, gj) in &self.entries {
-                a.add(i, j, s * gi * gj);
+                a.add(i, j, s * (gi * gj));
             }
         }
     }

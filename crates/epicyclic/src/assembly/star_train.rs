@@ -57,7 +57,11 @@ pub fn assemble(train: &GearTrain) -> Result<System, AssemblyError> {
         stages,
         loads,
         rotors,
-        input_speed_rad_per_s: train.input_speed_rad_per_s,
+        drive: Drive {
+            speed_rad_per_s: train.input_speed_rad_per_s,
+            speed_ramp_s: train.speed_ramp_s,
+            torque_ramp_s: train.torque_ramp_s,
+        },
         stiffness_structural: Matrix::zeros(dofs, dofs),
         damping_structural: Matrix::zeros(dofs, dofs),
         stiffness: Matrix::zeros(dofs, dofs),
@@ -225,7 +229,7 @@ fn meshes(train: &GearTrain, l: &Layout) -> Vec<Mesh> {
                     (Layout::dof(b, 3), -chi * s),
                 ],
             };
-            let error = mesh_error(train, l, k, i, [(a, c * d[0], c * d[1]), (b, -c * d[0], -c * d[1])], c);
+            let error = mesh_error(train, k, i, [(a, c * d[0], c * d[1]), (b, -c * d[0], -c * d[1])], c);
             let output_arm_m = if k == 1 { c * train.sun.base_radius_m } else { 0.0 };
             out.push(Mesh {
                 name: format!("stage {} star {}", k + 1, i + 1),
@@ -236,6 +240,8 @@ fn meshes(train: &GearTrain, l: &Layout) -> Vec<Mesh> {
                 damping_ns_per_m: stage.damping_ns_per_m,
                 error,
                 output_arm_m,
+                law: stage.law,
+                variation: variation(train, k, phi),
             });
         }
     }
@@ -246,7 +252,6 @@ fn meshes(train: &GearTrain, l: &Layout) -> Vec<Mesh> {
 /// constant pitch and profile errors of both bodies, plus the direct offset e^add.
 fn mesh_error(
     train: &GearTrain,
-    l: &Layout,
     stage: usize,
     star: usize,
     sides: [(usize, f64, f64); 2],
@@ -258,7 +263,6 @@ fn mesh_error(
         SUN => 2,
         _ => 1,
     };
-    let _ = l;
     let sigma = train.error_sign;
     let mut err = MeshError::default();
     for (b, gx, gy) in sides {
@@ -271,6 +275,26 @@ fn mesh_error(
     }
     err.constant_m += train.stages[stage].extra_error_m[star];
     err
+}
+
+/// Mesh clocking (§6.2): stage 1 by the ring teeth (τ grows with Θ_I), stage 2 by the sun teeth
+/// (τ grows with −Θ_S).
+fn variation(train: &GearTrain, k: usize, phi: f64) -> StiffnessVariation {
+    let stage = &train.stages[k];
+    let flank = stage.mesh.flank(Flank::Drive);
+    let (rotor, teeth_factor) =
+        if k == 0 { (0, f64::from(train.ring.gear.teeth)) } else { (2, -f64::from(train.sun.gear.teeth)) };
+    StiffnessVariation {
+        model: stage.stiffness_model,
+        rotor,
+        teeth_factor,
+        star_angle_rad: phi,
+        phase_offset: stage.phase_offset,
+        contact_ratio: flank.transverse_contact_ratio,
+        base_pitch_m: flank.transverse_base_pitch_m,
+        face_width_m: stage.mesh.face_width_m,
+        base_helix_rad: flank.base_helix_angle_rad,
+    }
 }
 
 fn stages(train: &GearTrain) -> Vec<Stage> {

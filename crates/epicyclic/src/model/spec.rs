@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::mesh::StiffnessModel;
+
 /// How the rigid-body rotation of the chain is removed and where the torque enters (§4.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum AnchorMode {
@@ -87,6 +89,8 @@ pub struct TrainSpec {
     pub bodies: BodiesSpec,
     /// Geometric errors of every body (§5).
     pub errors: ErrorsSpec,
+    /// Time-integration settings used by `simulate` (ignored by the exact periodic solution).
+    pub simulation: SimulationSpec,
 }
 
 /// Tooth numbers z of the four gear kinds.
@@ -137,6 +141,123 @@ pub struct StageSpec {
     pub axial_sign: i32,
     /// Direct constant offset e^add added to each mesh's error along the normal [µm].
     pub extra_error_um: PerStar,
+    /// Mesh force law (§7).
+    pub law: MeshLawSpec,
+    /// Mesh stiffness model (§6): `Constant`, `Rectangular` or `ContactLine`.
+    pub stiffness_model: StiffnessModel,
+    /// Mesh phase offset τ₀ of the stage, as a fraction of a mesh cycle (§6.2).
+    pub mesh_phase_offset: f64,
+}
+
+/// Mesh force law of a stage, with its parameters in file units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", deny_unknown_fields)]
+pub enum MeshLawSpec {
+    /// F = k δ + c δ̇, tension allowed (default).
+    #[default]
+    Linear,
+    /// Single-sided contact: no force when the teeth separate.
+    ContactLoss,
+    /// Drive and coast contact separated by a normal backlash.
+    Backlash {
+        /// Total normal backlash b_n [µm].
+        #[serde(default = "default_backlash_um")]
+        backlash_um: f64,
+    },
+    /// ADAMS IMPACT law (§7.3).
+    Impact {
+        /// Contact stiffness k_I [N/m^e].
+        #[serde(default = "default_impact_stiffness")]
+        stiffness: f64,
+        /// Force exponent e.
+        #[serde(default = "default_impact_exponent")]
+        exponent: f64,
+        /// Full damping c_max [N·s/m].
+        #[serde(default = "default_impact_damping")]
+        max_damping_ns_per_m: f64,
+        /// Penetration at full damping d_max [mm].
+        #[serde(default = "default_impact_depth")]
+        full_damping_depth_mm: f64,
+    },
+}
+
+fn default_backlash_um() -> f64 {
+    100.0
+}
+fn default_impact_stiffness() -> f64 {
+    2.85e10
+}
+fn default_impact_exponent() -> f64 {
+    1.5
+}
+fn default_impact_damping() -> f64 {
+    1e6
+}
+fn default_impact_depth() -> f64 {
+    0.1
+}
+
+/// Initial state of a time integration (§8.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum InitialState {
+    /// Frozen-time static solution at t = 0 (minimises the transient).
+    #[default]
+    FrozenStatic,
+    /// q = q̇ = 0 (with ramps, as in the ADAMS model).
+    Zero,
+}
+
+/// Time integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum IntegratorKind {
+    /// HHT-α (Newmark average acceleration for α = 0), fixed step, implicit.
+    #[default]
+    Hht,
+    /// Adaptive Dormand–Prince 5(4), explicit (the paper's ode45).
+    DormandPrince,
+}
+
+/// Time-integration settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationSpec {
+    /// Integrator.
+    pub method: IntegratorKind,
+    /// Start of the load-sharing window t₀ [s].
+    pub window_start_s: f64,
+    /// Window length in common periods T_c (used when `window_end_s` is omitted).
+    pub window_periods: u32,
+    /// End of the window [s]; omitted means t₀ + n_w T_c.
+    pub window_end_s: Option<f64>,
+    /// HHT time step Δt [s] (also the output interval unless `output_dt_s` is given).
+    pub dt_s: f64,
+    /// Output (sampling) interval [s]; omitted means Δt.
+    pub output_dt_s: Option<f64>,
+    /// HHT α ∈ [−1/3, 0].
+    pub hht_alpha: f64,
+    /// Dormand–Prince relative tolerance.
+    pub rtol: f64,
+    /// Dormand–Prince absolute tolerance.
+    pub atol: f64,
+    /// Initial state.
+    pub initial: InitialState,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            method: IntegratorKind::Hht,
+            window_start_s: 0.2,
+            window_periods: 1,
+            window_end_s: None,
+            dt_s: 1e-4,
+            output_dt_s: None,
+            hht_alpha: -0.05,
+            rtol: 1e-3,
+            atol: 1e-6,
+            initial: InitialState::FrozenStatic,
+        }
+    }
 }
 
 /// Applied torque and input speed.
@@ -150,6 +271,10 @@ pub struct OperatingSpec {
     /// Load torque on the sun in `RingAnchored` mode [N·m]; omitted means the ideal output torque
     /// T_in z_p1 z_S / (z_I z_p2).
     pub load_torque_nm: Option<f64>,
+    /// Duration of the STEP ramp of the input speed from 0 [s]; omitted means constant speed.
+    pub speed_ramp_s: Option<f64>,
+    /// Duration of the STEP ramp of the applied torques from 0 [s]; omitted means constant.
+    pub torque_ramp_s: Option<f64>,
 }
 
 /// Steel annulus idealisation for masses from geometry.
@@ -350,6 +475,7 @@ impl Default for TrainSpec {
             shafts: ShaftsSpec::default(),
             bodies: BodiesSpec::default(),
             errors: ErrorsSpec::default(),
+            simulation: SimulationSpec::default(),
         }
     }
 }
@@ -382,13 +508,22 @@ impl Default for StageSpec {
             mesh_damping_ns_per_m: 1e6,
             axial_sign: 1,
             extra_error_um: PerStar::All(0.0),
+            law: MeshLawSpec::Linear,
+            stiffness_model: StiffnessModel::Constant,
+            mesh_phase_offset: 0.0,
         }
     }
 }
 
 impl Default for OperatingSpec {
     fn default() -> Self {
-        Self { input_torque_nm: 3e5, input_speed_rpm: 17.0, load_torque_nm: None }
+        Self {
+            input_torque_nm: 3e5,
+            input_speed_rpm: 17.0,
+            load_torque_nm: None,
+            speed_ramp_s: None,
+            torque_ramp_s: None,
+        }
     }
 }
 

@@ -82,6 +82,35 @@ pub struct StageModel {
     pub axial_sign: f64,
     /// Direct error offset e^add of each star's mesh along the normal [m].
     pub extra_error_m: Vec<f64>,
+    /// Mesh force law (SI parameters).
+    pub law: crate::mesh::MeshLaw,
+    /// Stiffness model.
+    pub stiffness_model: crate::mesh::StiffnessModel,
+    /// Mesh phase offset τ₀ [cycles].
+    pub phase_offset: f64,
+}
+
+/// Validated time-integration settings (SI).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SimulationSettings {
+    /// Integrator.
+    pub method: super::IntegratorKind,
+    /// Analysis window [s].
+    pub window_s: (f64, f64),
+    /// Whether the window length was given as whole periods.
+    pub window_periods: Option<u32>,
+    /// Time step [s].
+    pub dt_s: f64,
+    /// Output interval [s].
+    pub output_dt_s: f64,
+    /// HHT α.
+    pub hht_alpha: f64,
+    /// Dormand–Prince relative tolerance.
+    pub rtol: f64,
+    /// Dormand–Prince absolute tolerance.
+    pub atol: f64,
+    /// Initial state.
+    pub initial: super::InitialState,
 }
 
 /// Torsional shafts and springs to the nominally rotating ground (§4.5).
@@ -124,6 +153,12 @@ pub struct GearTrain {
     pub load_torque_nm: f64,
     /// Input speed Ω_I [rad/s], CCW.
     pub input_speed_rad_per_s: f64,
+    /// STEP ramp of the input speed from zero [s] (None = constant speed).
+    pub speed_ramp_s: Option<f64>,
+    /// STEP ramp of the applied torques from zero [s] (None = constant).
+    pub torque_ramp_s: Option<f64>,
+    /// Time-integration settings.
+    pub simulation: SimulationSettings,
     /// Non-fatal findings of validation (for example thin tooth tips).
     pub warnings: Vec<String>,
 }
@@ -143,6 +178,14 @@ impl GearTrain {
     pub fn sun_speed_ratio(&self) -> (i64, i64) {
         let z = |b: &BodyModel| i64::from(b.gear.teeth);
         (-z(&self.ring) * z(&self.large_stars[0]), z(&self.small_stars[0]) * z(&self.sun))
+    }
+
+    /// True when the model is linear with constant stiffness at constant speed and load, so the
+    /// exact periodic solution applies.
+    pub fn is_linear_time_invariant(&self) -> bool {
+        self.stages.iter().all(|s| s.law.is_linear() && s.stiffness_model == crate::mesh::StiffnessModel::Constant)
+            && self.speed_ramp_s.is_none()
+            && self.torque_ramp_s.is_none()
     }
 
     /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].

@@ -134,6 +134,9 @@ impl TrainSpec {
             input_torque_nm,
             load_torque_nm: 0.0,
             input_speed_rad_per_s: speed * std::f64::consts::TAU / 60.0,
+            speed_ramp_s: optional_positive("operating.speed_ramp_s", self.operating.speed_ramp_s, "s")?,
+            torque_ramp_s: optional_positive("operating.torque_ramp_s", self.operating.torque_ramp_s, "s")?,
+            simulation: self.simulation_settings(speed * std::f64::consts::TAU / 60.0)?,
             warnings,
         };
         train.load_torque_nm = match self.operating.load_torque_nm {
@@ -335,6 +338,9 @@ impl TrainSpec {
             finite(&format!("{stage}.extra_error_um[{i}]"), *v, "µm")?;
         }
         Ok(StageModel {
+            law: mesh_law(stage, &s.law)?,
+            stiffness_model: s.stiffness_model,
+            phase_offset: finite(&format!("{stage}.mesh_phase_offset"), s.mesh_phase_offset, "cycles")?,
             mesh,
             stiffness_n_per_m: positive(
                 &format!("{stage}.mesh_stiffness_n_per_m"),
@@ -441,6 +447,81 @@ impl TrainSpec {
                 "N/m",
             )?,
         })
+    }
+}
+
+fn optional_positive(path: &str, v: Option<f64>, unit: &str) -> Result<Option<f64>, ModelError> {
+    v.map(|v| positive(path, v, unit)).transpose()
+}
+
+fn mesh_law(stage: &str, law: &MeshLawSpec) -> Result<crate::mesh::MeshLaw, ModelError> {
+    use crate::mesh::MeshLaw;
+    let p = |f: &str| format!("{stage}.law.{f}");
+    Ok(match *law {
+        MeshLawSpec::Linear => MeshLaw::Linear,
+        MeshLawSpec::ContactLoss => MeshLaw::ContactLoss,
+        MeshLawSpec::Backlash { backlash_um } => {
+            MeshLaw::Backlash { backlash_m: non_negative(&p("backlash_um"), backlash_um, "µm")? * UM }
+        }
+        MeshLawSpec::Impact { stiffness, exponent, max_damping_ns_per_m, full_damping_depth_mm } => MeshLaw::Impact {
+            stiffness: positive(&p("stiffness"), stiffness, "N/m^e")?,
+            exponent: in_open_range(&p("exponent"), exponent, "", 0.999_999, 10.0)?,
+            max_damping_ns_per_m: non_negative(&p("max_damping_ns_per_m"), max_damping_ns_per_m, "N·s/m")?,
+            full_damping_depth_m: positive(&p("full_damping_depth_mm"), full_damping_depth_mm, "mm")? * MM,
+        },
+    })
+}
+
+impl TrainSpec {
+    fn simulation_settings(&self, speed_rad_per_s: f64) -> Result<SimulationSettings, ModelError> {
+        let s = &self.simulation;
+        let t0 = non_negative("simulation.window_start_s", s.window_start_s, "s")?;
+        let dt = positive("simulation.dt_s", s.dt_s, "s")?;
+        let out = match s.output_dt_s {
+            Some(v) => positive("simulation.output_dt_s", v, "s")?,
+            None => dt,
+        };
+        let alpha = s.hht_alpha;
+        if !(-1.0 / 3.0..=0.0).contains(&alpha) {
+            return Err(invalid("simulation.hht_alpha", alpha, "must lie in [-1/3, 0]"));
+        }
+        let (t1, periods) = match s.window_end_s {
+            Some(t1) => {
+                let t1 = positive("simulation.window_end_s", t1, "s")?;
+                if t1 <= t0 {
+                    return Err(invalid("simulation.window_end_s", format!("{t1} s"), format!("must exceed simulation.window_start_s = {t0} s")));
+                }
+                (t1, None)
+            }
+            None => {
+                if s.window_periods == 0 {
+                    return Err(invalid("simulation.window_periods", 0, "must be at least 1"));
+                }
+                (t0 + f64::from(s.window_periods) * self.common_period_s(speed_rad_per_s), Some(s.window_periods))
+            }
+        };
+        Ok(SimulationSettings {
+            method: s.method,
+            window_s: (t0, t1),
+            window_periods: periods,
+            dt_s: dt,
+            output_dt_s: out,
+            hht_alpha: alpha,
+            rtol: positive("simulation.rtol", s.rtol, "")?,
+            atol: positive("simulation.atol", s.atol, "m")?,
+            initial: s.initial,
+        })
+    }
+
+    /// T_c of the ring, stars and sun (§1.1) for the spec's tooth numbers [s].
+    fn common_period_s(&self, speed_rad_per_s: f64) -> f64 {
+        let t = &self.teeth;
+        let ratios = [
+            (1_i64, 1_i64),
+            (i64::from(t.ring), i64::from(t.small_star)),
+            (i64::from(t.ring) * i64::from(t.large_star), i64::from(t.small_star) * i64::from(t.sun)),
+        ];
+        std::f64::consts::TAU / (speed_rad_per_s * crate::solve::fundamental_ratio(&ratios))
     }
 }
 

@@ -1,9 +1,16 @@
-//! Solutions of the assembled linear system: static equilibrium (MODEL.md §8.1) and the exact
-//! periodic steady state by superposition of harmonic solves (§8.2).
+//! Solutions of the assembled system: static equilibrium (MODEL.md §8.1), the exact periodic
+//! steady state by superposition of harmonic solves (§8.2), and time integration (§8.3) with
+//! HHT-α and Dormand–Prince through one interface, [`simulate`], feeding [`Observer`]s.
 
+mod dopri;
+mod hht;
+mod integrate;
+mod observer;
 mod periodic;
 mod statics;
 
+pub use integrate::{simulate, IntegrationError, Method, RunOutcome, RunStats, SimConfig, StopReason};
+pub use observer::{Decimate, Flow, NullObserver, Observer, Sample, Trajectory};
 pub use periodic::{HarmonicResponse, PeriodicSolution};
 pub use statics::StaticSolution;
 
@@ -35,17 +42,23 @@ pub(crate) fn gcd(a: i64, b: i64) -> i64 {
 /// The common period T_c of every rotor of the system [s] (§1.1): with each speed ratio written
 /// as n_k/d_k in lowest terms, the fundamental is Ω_I gcd(n_k) / lcm(d_k).
 pub fn common_period_s(system: &crate::assembly::System) -> f64 {
+    let ratios: Vec<(i64, i64)> = system.rotors.iter().map(|r| (r.ratio_num, r.ratio_den)).collect();
+    std::f64::consts::TAU / (system.drive.speed_rad_per_s.abs() * fundamental_ratio(&ratios))
+}
+
+/// gcd(n_k) / lcm(d_k) of the speed ratios n_k/d_k, each reduced to lowest terms: the common
+/// fundamental as a multiple of the input speed.
+pub fn fundamental_ratio(ratios: &[(i64, i64)]) -> f64 {
     let mut g = 0_i64;
     let mut l = 1_i64;
-    for r in &system.rotors {
-        let d = gcd(r.ratio_num, r.ratio_den).max(1);
-        let (num, den) = ((r.ratio_num / d).abs(), (r.ratio_den / d).abs());
-        if num == 0 {
+    for &(n, d) in ratios {
+        let c = gcd(n, d).max(1);
+        let (num, den) = ((n / c).abs(), (d / c).abs());
+        if num == 0 || den == 0 {
             continue;
         }
         g = gcd(g, num);
         l = l / gcd(l, den) * den;
     }
-    let fundamental = system.input_speed_rad_per_s.abs() * g.max(1) as f64 / l as f64;
-    std::f64::consts::TAU / fundamental
+    g.max(1) as f64 / l as f64
 }

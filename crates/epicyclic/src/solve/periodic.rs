@@ -41,6 +41,13 @@ pub struct PeriodicSolution {
 impl PeriodicSolution {
     /// Solves the steady state of `system`.
     pub fn solve(system: &System) -> Result<Self, SolveError> {
+        if !system.is_linear_time_invariant() {
+            return Err(SolveError::BadRequest(
+                "the exact periodic solution needs linear meshes with constant stiffness at constant speed and \
+                 torque; use time integration (`simulate`) for this model"
+                    .into(),
+            ));
+        }
         let mean = StaticSolution::solve(system)?;
         let mut harmonics = Vec::new();
         for r in 0..system.rotors.len() {
@@ -99,7 +106,7 @@ impl PeriodicSolution {
 
 fn harmonic(system: &System, rotor: usize) -> Result<HarmonicResponse, SolveError> {
     let n = system.dof_count();
-    let w = system.rotor_speed_rad_per_s(rotor);
+    let w = system.rotor_steady_speed_rad_per_s(rotor);
     // Phasor of each mesh error for this rotor.
     let phasors: Vec<(f64, f64)> = system
         .meshes

@@ -1,0 +1,265 @@
+//! Line charts for every command (resonance maps now; sweeps and time histories later), written
+//! as PNG and SVG from one description.
+//!
+//! The font (DejaVu Sans, `assets/DejaVuSans.ttf`) is compiled into the binary and registered
+//! with plotters' ab_glyph backend under the family name `sans-serif`, so plots need no fonts on
+//! the machine. Axis labels always carry a unit: `Axis::new("input speed", "r/min")` prints
+//! `input speed [r/min]`.
+
+use anyhow::{anyhow, Context, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+const FONT: &str = "sans-serif";
+static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// Matplotlib's `tab10` colours: distinguishable, colour-blind tolerable.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// One axis: quantity, unit and an optional fixed range (otherwise fitted to the data).
+#[derive(Debug, Clone)]
+pub struct Axis {
+    /// Quantity, e.g. `frequency`.
+    pub label: String,
+    /// Unit, e.g. `Hz`.
+    pub unit: String,
+    /// Fixed (min, max); `None` fits the series and reference lines.
+    pub range: Option<(f64, f64)>,
+}
+
+impl Axis {
+    /// An axis fitted to the data.
+    pub fn new(label: &str, unit: &str) -> Self {
+        Self { label: label.to_string(), unit: unit.to_string(), range: None }
+    }
+
+    /// The same axis with a fixed range.
+    pub fn with_range(mut self, min: f64, max: f64) -> Self {
+        self.range = Some((min, max));
+        self
+    }
+
+    fn description(&self) -> String {
+        format!("{} [{}]", self.label, self.unit)
+    }
+}
+
+/// A named data series: a line, markers, or both.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// (x, y) points in axis units.
+    pub points: Vec<(f64, f64)>,
+    /// Join the points with a line.
+    pub line: bool,
+    /// Dashed instead of solid line.
+    pub dashed: bool,
+    /// Draw a circle on every point.
+    pub markers: bool,
+    /// Colour; `None` takes the next palette colour.
+    pub color: Option<(u8, u8, u8)>,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn line(name: &str, points: Vec<(f64, f64)>) -> Self {
+        Self { name: name.to_string(), points, line: true, dashed: false, markers: false, color: None }
+    }
+
+    /// Markers only.
+    pub fn markers(name: &str, points: Vec<(f64, f64)>) -> Self {
+        Self { markers: true, line: false, ..Self::line(name, points) }
+    }
+
+    /// The same series dashed.
+    pub fn dashed(mut self) -> Self {
+        self.dashed = true;
+        self
+    }
+
+    /// The same series in a fixed colour.
+    pub fn colored(mut self, rgb: (u8, u8, u8)) -> Self {
+        self.color = Some(rgb);
+        self
+    }
+}
+
+/// A thin dashed grey reference line at a fixed x (vertical) or y (horizontal), with a label.
+#[derive(Debug, Clone)]
+pub struct RefLine {
+    /// Position in axis units.
+    pub value: f64,
+    /// Text written next to the line.
+    pub label: String,
+}
+
+/// A 2-D line chart.
+#[derive(Debug, Clone)]
+pub struct LineChart {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
+    /// Data series, drawn in order, all in the legend.
+    pub series: Vec<Series>,
+    /// Vertical reference lines (x = value).
+    pub vertical: Vec<RefLine>,
+    /// Horizontal reference lines (y = value).
+    pub horizontal: Vec<RefLine>,
+    /// Image size in pixels (the SVG uses the same user units).
+    pub size_px: (u32, u32),
+}
+
+impl LineChart {
+    /// An empty 1200 × 800 chart.
+    pub fn new(title: &str, x: Axis, y: Axis) -> Self {
+        Self { title: title.to_string(), x, y, series: Vec::new(), vertical: Vec::new(), horizontal: Vec::new(), size_px: (1200, 800) }
+    }
+
+    /// Adds a series.
+    pub fn push(&mut self, series: Series) {
+        self.series.push(series);
+    }
+
+    /// Adds a vertical reference line at x = `value`.
+    pub fn vline(&mut self, value: f64, label: &str) {
+        self.vertical.push(RefLine { value, label: label.to_string() });
+    }
+
+    /// Adds a horizontal reference line at y = `value`.
+    pub fn hline(&mut self, value: f64, label: &str) {
+        self.horizontal.push(RefLine { value, label: label.to_string() });
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg`; returns both paths.
+    pub fn write(&self, stem: &Path) -> Result<[PathBuf; 2]> {
+        ensure_font()?;
+        let png = stem.with_extension("png");
+        let svg = stem.with_extension("svg");
+        draw(BitMapBackend::new(&png, self.size_px).into_drawing_area(), self)
+            .with_context(|| format!("drawing {}", png.display()))?;
+        draw(SVGBackend::new(&svg, self.size_px).into_drawing_area(), self)
+            .with_context(|| format!("drawing {}", svg.display()))?;
+        Ok([png, svg])
+    }
+
+    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).chain(self.vertical.iter().map(|r| r.value));
+        let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(self.horizontal.iter().map(|r| r.value));
+        (self.x.range.unwrap_or_else(|| fit(xs)), self.y.range.unwrap_or_else(|| fit(ys)))
+    }
+}
+
+/// (min, max) of finite values with 5 % padding; (0, 1) when there are none.
+fn fit(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 * lo.abs().max(1.0) };
+    (lo - pad, hi + pad)
+}
+
+fn ensure_font() -> Result<()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(anyhow!("the embedded plot font could not be loaded"))
+    }
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &LineChart) -> Result<()> {
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{err}");
+    root.fill(&WHITE).map_err(e)?;
+    let ((x0, x1), (y0, y1)) = chart.ranges();
+    let mut ctx = ChartBuilder::on(&root)
+        .caption(&chart.title, (FONT, 26))
+        .margin(20)
+        .x_label_area_size(60)
+        .y_label_area_size(90)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    ctx.configure_mesh()
+        .x_desc(chart.x.description())
+        .y_desc(chart.y.description())
+        .label_style((FONT, 16))
+        .axis_desc_style((FONT, 19))
+        .light_line_style(RGBColor(238, 238, 238))
+        .draw()
+        .map_err(e)?;
+    draw_reference_lines(&mut ctx, chart, (x0, x1), (y0, y1)).map_err(e)?;
+    for (i, s) in chart.series.iter().enumerate() {
+        let rgb = s.color.map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b));
+        draw_series(&mut ctx, s, rgb).map_err(e)?;
+    }
+    ctx.configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.5))
+        .label_font((FONT, 15))
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)
+}
+
+type Ctx<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+fn draw_series<DB: DrawingBackend>(ctx: &mut Ctx<'_, DB>, s: &Series, rgb: RGBColor) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let style = rgb.stroke_width(2);
+    let legend_line = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 24, y)], style);
+    if s.line && s.dashed {
+        ctx.draw_series(DashedLineSeries::new(s.points.iter().copied(), 9, 5, style))?.label(&s.name).legend(legend_line);
+    } else if s.line {
+        ctx.draw_series(LineSeries::new(s.points.iter().copied(), style))?.label(&s.name).legend(legend_line);
+    }
+    if s.markers {
+        let dots = ctx.draw_series(s.points.iter().map(|&p| Circle::new(p, 5, rgb.filled())))?;
+        if !s.line {
+            dots.label(&s.name).legend(move |(x, y)| Circle::new((x + 12, y), 5, rgb.filled()));
+        }
+    }
+    Ok(())
+}
+
+fn draw_reference_lines<DB: DrawingBackend>(
+    ctx: &mut Ctx<'_, DB>,
+    chart: &LineChart,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let grey = RGBColor(110, 110, 110).stroke_width(1);
+    let text = (FONT, 14).into_font().color(&RGBColor(70, 70, 70));
+    for r in chart.vertical.iter().filter(|r| r.value >= x0 && r.value <= x1) {
+        ctx.draw_series(DashedLineSeries::new([(r.value, y0), (r.value, y1)], 6, 4, grey))?;
+        ctx.draw_series(std::iter::once(Text::new(format!(" {}", r.label), (r.value, y1 - 0.01 * (y1 - y0)), text.clone())))?;
+    }
+    for r in chart.horizontal.iter().filter(|r| r.value >= y0 && r.value <= y1) {
+        ctx.draw_series(DashedLineSeries::new([(x0, r.value), (x1, r.value)], 6, 4, grey))?;
+        let anchor = text.clone().pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Right,
+            plotters::style::text_anchor::VPos::Bottom,
+        ));
+        ctx.draw_series(std::iter::once(Text::new(r.label.clone(), (x1, r.value), anchor)))?;
+    }
+    Ok(())
+}

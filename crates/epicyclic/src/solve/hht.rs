@@ -1,0 +1,208 @@
+//! HHT-α (Hilber–Hughes–Taylor) in second-order form, fixed step (MODEL.md §8.3).
+//!
+//! β = (1 − α)²/4, γ = ½ − α, α ∈ [−1/3, 0]. Predictor q̃ = qₙ + Δt vₙ + Δt²(½ − β) aₙ,
+//! ṽ = vₙ + Δt (1 − γ) aₙ; corrector q = q̃ + β Δt² a, v = ṽ + γ Δt a. Balance:
+//! M a + (1 + α) f(q, v, tₙ₊₁) − α f(qₙ, vₙ, tₙ) = (1 + α) F0(tₙ₊₁) − α F0(tₙ), solved by Newton on a
+//! with the Jacobian J = M + (1 + α)(γ Δt C_T + β Δt² K_T). A linear constant-stiffness system
+//! has a constant J: it is factorised once and each step is one solve. Nonlinear laws refactorise
+//! J at every iteration until β Δt² ‖Δa‖∞ < 10⁻¹² m. α = 0 is Newmark's average acceleration,
+//! which conserves energy for linear undamped systems; α < 0 damps unresolved stiff modes.
+
+use super::integrate::{IntegrationError, RunStats, Stepper};
+use crate::assembly::{Evaluator, System};
+use crate::math::{LuWorkspace, Matrix};
+
+const NEWTON_TOL_M: f64 = 1e-12;
+const NEWTON_MAX: u32 = 40;
+
+pub(crate) struct Hht<'a> {
+    ev: Evaluator<'a>,
+    dt: f64,
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
+    linear: bool,
+    n_steps: u64,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    q_prev: Vec<f64>,
+    v_prev: Vec<f64>,
+    a_prev: Vec<f64>,
+    /// (1+α)F0(t) − f at the current step end is not stored; keep f and F0 separately.
+    f_n: Vec<f64>,
+    load_n: Vec<f64>,
+    base: Matrix,
+    jac: Matrix,
+    lu: LuWorkspace,
+    q_tilde: Vec<f64>,
+    v_tilde: Vec<f64>,
+    f1: Vec<f64>,
+    load1: Vec<f64>,
+    r: Vec<f64>,
+}
+
+impl<'a> Hht<'a> {
+    pub(crate) fn new(
+        system: &'a System,
+        dt: f64,
+        alpha: f64,
+        q0: &[f64],
+        v0: &[f64],
+        stats: &mut RunStats,
+    ) -> Result<Self, IntegrationError> {
+        let n = system.dof_count();
+        let beta = (1.0 - alpha).powi(2) / 4.0;
+        let gamma = 0.5 - alpha;
+        let linear = system.meshes.iter().all(|m| m.is_linear_time_invariant());
+        let mut ev = Evaluator::new(system);
+        // base = M + (1+α)(γΔt C_s + βΔt² K_s); for a linear system the meshes go in once
+        let mut base = Matrix::zeros(n, n);
+        let (kc, cc) = ((1.0 + alpha) * beta * dt * dt, (1.0 + alpha) * gamma * dt);
+        let (ks, cs) = if linear {
+            (&system.stiffness, &system.damping)
+        } else {
+            (&system.stiffness_structural, &system.damping_structural)
+        };
+        for j in 0..n {
+            for i in 0..n {
+                let m = if i == j { system.mass[i] } else { 0.0 };
+                base.set(i, j, m + kc * ks.get(i, j) + cc * cs.get(i, j));
+            }
+        }
+        let mut lu = LuWorkspace::new(n);
+        if linear {
+            stats.factorizations += 1;
+            if !lu.factor(&base) {
+                return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: 0.0 });
+            }
+        }
+        // a₀ = M⁻¹ (F0(0) − f(q₀, v₀, 0))
+        let mut f_n = vec![0.0; n];
+        let mut load_n = vec![0.0; n];
+        ev.set_time(0.0);
+        ev.internal_force(q0, v0, &mut f_n);
+        stats.rhs_evaluations += 1;
+        ev.loads(&mut load_n);
+        let a: Vec<f64> = (0..n).map(|i| (load_n[i] - f_n[i]) / system.mass[i]).collect();
+        Ok(Self {
+            ev,
+            dt,
+            alpha,
+            beta,
+            gamma,
+            linear,
+            n_steps: 0,
+            q: q0.to_vec(),
+            v: v0.to_vec(),
+            a: a.clone(),
+            q_prev: q0.to_vec(),
+            v_prev: v0.to_vec(),
+            a_prev: a,
+            f_n,
+            load_n,
+            jac: base.clone(),
+            base,
+            lu,
+            q_tilde: vec![0.0; n],
+            v_tilde: vec![0.0; n],
+            f1: vec![0.0; n],
+            load1: vec![0.0; n],
+            r: vec![0.0; n],
+        })
+    }
+
+    /// r = M a + (1+α) f(q(a), v(a), t₁) − α fₙ − (1+α) F0(t₁) + α F0ₙ, with q, v from the corrector.
+    fn residual(&mut self, a1: &[f64], stats: &mut RunStats) {
+        let (b2, g1) = (self.beta * self.dt * self.dt, self.gamma * self.dt);
+        for i in 0..a1.len() {
+            self.q[i] = self.q_tilde[i] + b2 * a1[i];
+            self.v[i] = self.v_tilde[i] + g1 * a1[i];
+        }
+        self.ev.internal_force(&self.q, &self.v, &mut self.f1);
+        stats.rhs_evaluations += 1;
+        let al = self.alpha;
+        let mass = &self.ev.system().mass;
+        for i in 0..a1.len() {
+            self.r[i] = mass[i] * a1[i] + (1.0 + al) * (self.f1[i] - self.load1[i]) - al * (self.f_n[i] - self.load_n[i]);
+        }
+    }
+}
+
+impl Stepper for Hht<'_> {
+    fn time(&self) -> f64 {
+        self.n_steps as f64 * self.dt
+    }
+
+    fn state(&self) -> (&[f64], &[f64]) {
+        (&self.q, &self.v)
+    }
+
+    fn step(&mut self, _t_limit: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
+        let (dt, beta, gamma) = (self.dt, self.beta, self.gamma);
+        let t1 = (self.n_steps + 1) as f64 * dt;
+        self.q_prev.copy_from_slice(&self.q);
+        self.v_prev.copy_from_slice(&self.v);
+        self.a_prev.copy_from_slice(&self.a);
+        for i in 0..self.q.len() {
+            self.q_tilde[i] = self.q_prev[i] + dt * self.v_prev[i] + dt * dt * (0.5 - beta) * self.a_prev[i];
+            self.v_tilde[i] = self.v_prev[i] + dt * (1.0 - gamma) * self.a_prev[i];
+        }
+        self.ev.set_time(t1);
+        self.ev.loads(&mut self.load1);
+        let mut a1 = std::mem::take(&mut self.a);
+        let mut iterations = 0;
+        loop {
+            self.residual(&a1, stats);
+            iterations += 1;
+            stats.newton_iterations += 1;
+            if !self.linear {
+                self.jac.clone_from(&self.base);
+                let (kc, cc) = ((1.0 + self.alpha) * beta * dt * dt, (1.0 + self.alpha) * gamma * dt);
+                self.ev.add_mesh_tangent(kc, cc, &mut self.jac);
+                stats.factorizations += 1;
+                if !self.lu.factor(&self.jac) {
+                    self.a = a1;
+                    return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t1 });
+                }
+            }
+            self.r.iter_mut().for_each(|x| *x = -*x);
+            self.lu.solve_in_place(&mut self.r);
+            let mut largest: f64 = 0.0;
+            for (ai, di) in a1.iter_mut().zip(&self.r) {
+                *ai += di;
+                largest = largest.max(di.abs());
+            }
+            let correction = largest * beta * dt * dt;
+            if self.linear || correction < NEWTON_TOL_M {
+                break;
+            }
+            if iterations >= NEWTON_MAX || !correction.is_finite() {
+                self.a = a1;
+                return Err(IntegrationError::NewtonDiverged { t_s: t1, iterations, correction_m: correction });
+            }
+        }
+        // final state and its internal force
+        self.residual(&a1, stats);
+        self.a = a1;
+        std::mem::swap(&mut self.f_n, &mut self.f1);
+        std::mem::swap(&mut self.load_n, &mut self.load1);
+        self.n_steps += 1;
+        stats.accepted_steps += 1;
+        Ok(())
+    }
+
+    /// Cubic Hermite interpolation of q (from q, v at both ends) and of v (from v, a).
+    fn dense(&self, t: f64, q: &mut [f64], v: &mut [f64]) {
+        let t1 = self.time();
+        let t0 = t1 - self.dt;
+        let h = self.dt;
+        let s = ((t - t0) / h).clamp(0.0, 1.0);
+        let (h00, h10, h01, h11) =
+            (2.0 * s.powi(3) - 3.0 * s * s + 1.0, s.powi(3) - 2.0 * s * s + s, -2.0 * s.powi(3) + 3.0 * s * s, s.powi(3) - s * s);
+        for i in 0..q.len() {
+            q[i] = h00 * self.q_prev[i] + h10 * h * self.v_prev[i] + h01 * self.q[i] + h11 * h * self.v[i];
+            v[i] = h00 * self.v_prev[i] + h10 * h * self.a_prev[i] + h01 * self.v[i] + h11 * h * self.a[i];
+        }
+    }
+}
