@@ -2,10 +2,14 @@
 //! writes tables, CSV and JSON. Exit code 2 means bad input (with a message naming the field);
 //! exit code 1 means a failure while running.
 
+mod export;
 mod input;
 mod modes;
 mod output;
+mod plot;
 mod run_cmd;
+mod simulate_cmd;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -25,8 +29,15 @@ enum Command {
     Presets,
     /// Print the fully resolved model as TOML, every default explicit.
     ShowModel(input::ModelArgs),
+    /// Time integration (HHT-α or Dormand–Prince) with nonlinear mesh laws, ramps and
+    /// time-varying stiffness.
+    Simulate(simulate_cmd::SimulateArgs),
+    /// Parameter study over a grid of model fields, in parallel, resumable.
+    Sweep(sweep::SweepArgs),
     /// Natural frequencies, mode classes and the resonance map.
     Modes(modes::ModesArgs),
+    /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
+    ExportSystem(export::ExportArgs),
 }
 
 fn main() {
@@ -40,7 +51,10 @@ fn main() {
             Ok(())
         }
         Command::ShowModel(args) => input::show_model(&args),
+        Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Modes(args) => modes::run(&args),
+        Command::ExportSystem(args) => export::run(&args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

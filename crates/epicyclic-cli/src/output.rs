@@ -24,8 +24,12 @@ pub struct Summary<'a> {
     pub window_s: (f64, f64),
     /// Samples in the window.
     pub samples: usize,
-    /// Load sharing.
-    pub sharing: &'a LoadSharing,
+    /// Load sharing (absent when undefined: a stage's total force was not positive).
+    pub sharing: Option<&'a LoadSharing>,
+    /// Why the load sharing is undefined, when it is.
+    pub sharing_error: Option<String>,
+    /// Time-integration statistics (simulate only).
+    pub solver: Option<epicyclic::solve::RunOutcome>,
     /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].
     pub ideal_output_torque_nm: f64,
     /// Validation warnings.
@@ -38,17 +42,24 @@ impl<'a> Summary<'a> {
         model: String,
         method: &str,
         train: &'a GearTrain,
-        sharing: &'a LoadSharing,
+        sharing: Result<&'a LoadSharing, String>,
+        window_s: (f64, f64),
         samples: usize,
     ) -> Self {
+        let (sharing, sharing_error) = match sharing {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(e)),
+        };
         Self {
             model,
             method: method.to_string(),
             stars: train.star_count(),
             anchor: format!("{:?}", train.anchor),
-            window_s: sharing.window_s,
+            window_s,
             samples,
             sharing,
+            sharing_error,
+            solver: None,
             ideal_output_torque_nm: train.ideal_output_torque_nm(),
             warnings: &train.warnings,
         }
@@ -68,12 +79,31 @@ impl<'a> Summary<'a> {
         )?;
         let (t0, t1) = self.window_s;
         writeln!(out, "window {t0:.4}–{t1:.4} s, {} samples\n", self.samples)?;
+        if let Some(outcome) = &self.solver {
+            let st = &outcome.stats;
+            writeln!(
+                out,
+                "solver: {:?} at t = {:.4} s — {} steps accepted, {} rejected, {} RHS evaluations, {} factorisations, {} Newton iterations, {:.3} s wall",
+                outcome.stop,
+                st.t_final_s,
+                st.accepted_steps,
+                st.rejected_steps,
+                st.rhs_evaluations,
+                st.factorizations,
+                st.newton_iterations,
+                st.wall_time_s
+            )?;
+        }
+        let Some(sharing) = self.sharing else {
+            writeln!(out, "load sharing UNDEFINED: {}", self.sharing_error.as_deref().unwrap_or("no samples"))?;
+            return Ok(());
+        };
         writeln!(
             out,
             "{:<28} {:>9}  {:>4} {:>9} {:>9} {:>12} {:>12} {:>11}",
             "stage", "LSC", "star", "max LSC", "min LSC", "mean F [kN]", "F̄ ideal [kN]", "max F [kN]"
         )?;
-        for s in &self.sharing.stages {
+        for s in &sharing.stages {
             for i in 0..s.star_max.len() {
                 let (name, lsc) =
                     if i == 0 { (s.name.as_str(), format!("{:.6}", s.lsc)) } else { ("", String::new()) };
@@ -94,7 +124,7 @@ impl<'a> Summary<'a> {
         writeln!(
             out,
             "\noutput torque (mean, from the sun meshes): {:.3} N·m   ideal T_in·z_p1·z_S/(z_I·z_p2): {:.3} N·m",
-            self.sharing.mean_output_torque_nm, self.ideal_output_torque_nm
+            sharing.mean_output_torque_nm, self.ideal_output_torque_nm
         )?;
         for w in self.warnings {
             writeln!(out, "warning: {w}")?;
@@ -103,29 +133,72 @@ impl<'a> Summary<'a> {
     }
 }
 
-/// Writes `timeseries.csv`: time, every mesh force and every instantaneous LSC.
+/// Streams `timeseries.csv`: time, every mesh force [N] and every instantaneous LSC.
+pub struct TimeSeriesWriter<'a> {
+    system: &'a System,
+    writer: csv::Writer<std::fs::File>,
+    path: std::path::PathBuf,
+    row: Vec<String>,
+    error: Option<anyhow::Error>,
+}
+
+impl<'a> TimeSeriesWriter<'a> {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path, system: &'a System) -> Result<Self> {
+        let mut writer = csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
+        let mut header = vec!["t_s".to_string()];
+        for m in &system.meshes {
+            header.push(format!("force_stage{}_star{}_n", m.stage + 1, m.star + 1));
+        }
+        for m in &system.meshes {
+            header.push(format!("lsc_stage{}_star{}", m.stage + 1, m.star + 1));
+        }
+        writer.write_record(&header)?;
+        Ok(Self { system, writer, path: path.to_path_buf(), row: Vec::new(), error: None })
+    }
+
+    /// Writes one row.
+    pub fn write(&mut self, t: f64, forces: &[f64]) -> Result<()> {
+        self.row.clear();
+        self.row.push(format!("{t:.9e}"));
+        self.row.extend(forces.iter().map(|v| format!("{v:.9e}")));
+        for m in &self.system.meshes {
+            let stage = &self.system.stages[m.stage];
+            let total: f64 = stage.meshes.iter().map(|&j| forces[j]).sum();
+            let own = forces[stage.meshes[m.star]];
+            self.row.push(format!("{:.9e}", stage.meshes.len() as f64 * own / total));
+        }
+        self.writer.write_record(&self.row).with_context(|| format!("writing {}", self.path.display()))
+    }
+
+    /// Flushes and reports the first write error of streaming use, if any.
+    pub fn finish(mut self) -> Result<()> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.writer.flush().with_context(|| format!("writing {}", self.path.display()))
+    }
+}
+
+impl epicyclic::solve::Observer for TimeSeriesWriter<'_> {
+    fn observe(&mut self, s: &epicyclic::solve::Sample<'_>) -> epicyclic::solve::Flow {
+        match self.write(s.t_s, s.mesh_forces_n) {
+            Ok(()) => epicyclic::solve::Flow::Continue,
+            Err(e) => {
+                self.error = Some(e);
+                epicyclic::solve::Flow::Stop
+            }
+        }
+    }
+}
+
+/// Writes a whole sampled history to `timeseries.csv`.
 pub fn write_time_series(path: &Path, system: &System, times: &[f64], forces: &[Vec<f64>]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
-    let mut header = vec!["t_s".to_string()];
-    for m in &system.meshes {
-        header.push(format!("force_stage{}_star{}_n", m.stage + 1, m.star + 1));
-    }
-    for m in &system.meshes {
-        header.push(format!("lsc_stage{}_star{}", m.stage + 1, m.star + 1));
-    }
-    w.write_record(&header)?;
+    let mut w = TimeSeriesWriter::create(path, system)?;
     for (t, f) in times.iter().zip(forces) {
-        let mut row = vec![format!("{t:.9e}")];
-        row.extend(f.iter().map(|v| format!("{v:.9e}")));
-        row.extend(system.meshes.iter().map(|m| {
-            let stage = &system.stages[m.stage];
-            let total: f64 = stage.meshes.iter().map(|&j| f[j]).sum();
-            format!("{:.9e}", stage.meshes.len() as f64 * f[m.star + stage.meshes[0]] / total)
-        }));
-        w.write_record(&row)?;
+        w.write(*t, f)?;
     }
-    w.flush().with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
+    w.finish()
 }
 
 /// Creates the output directory.

@@ -9,6 +9,7 @@
 use anyhow::{anyhow, Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -58,7 +59,8 @@ impl Axis {
     }
 }
 
-/// A named data series: a line, markers, or both.
+/// A named data series: a line, markers, or both. A series with an empty name is drawn but not
+/// listed in the legend (e.g. further harmonics sharing one entry and colour).
 #[derive(Debug, Clone)]
 pub struct Series {
     /// Legend entry.
@@ -117,7 +119,7 @@ pub struct LineChart {
     pub x: Axis,
     /// Vertical axis.
     pub y: Axis,
-    /// Data series, drawn in order, all in the legend.
+    /// Data series, drawn in order, listed in the legend column right of the plot.
     pub series: Vec<Series>,
     /// Vertical reference lines (x = value).
     pub vertical: Vec<RefLine>,
@@ -130,7 +132,15 @@ pub struct LineChart {
 impl LineChart {
     /// An empty 1200 × 800 chart.
     pub fn new(title: &str, x: Axis, y: Axis) -> Self {
-        Self { title: title.to_string(), x, y, series: Vec::new(), vertical: Vec::new(), horizontal: Vec::new(), size_px: (1200, 800) }
+        Self {
+            title: title.to_string(),
+            x,
+            y,
+            series: Vec::new(),
+            vertical: Vec::new(),
+            horizontal: Vec::new(),
+            size_px: (1200, 800),
+        }
     }
 
     /// Adds a series.
@@ -161,16 +171,25 @@ impl LineChart {
     }
 
     fn ranges(&self) -> ((f64, f64), (f64, f64)) {
-        let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).chain(self.vertical.iter().map(|r| r.value));
-        let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(self.horizontal.iter().map(|r| r.value));
+        let xs = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .chain(self.vertical.iter().map(|r| r.value));
+        let ys = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .chain(self.horizontal.iter().map(|r| r.value));
         (self.x.range.unwrap_or_else(|| fit(xs)), self.y.range.unwrap_or_else(|| fit(ys)))
     }
 }
 
 /// (min, max) of finite values with 5 % padding; (0, 1) when there are none.
 fn fit(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) =
-        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if lo > hi {
         return (0.0, 1.0);
     }
@@ -188,12 +207,37 @@ fn ensure_font() -> Result<()> {
     }
 }
 
+/// Legend column width [px] for the longest series name (≈ 0.55 em per glyph at 15 px).
+fn legend_width(chart: &LineChart) -> u32 {
+    let longest = chart.series.iter().map(|s| s.name.chars().count()).max().unwrap_or(0);
+    if longest == 0 {
+        0
+    } else {
+        (longest as u32 * 9 + 60).clamp(120, 360)
+    }
+}
+
+/// Tick labels with as many decimals as the tick spacing (≈ span / 10) needs, none for ≥ 1.
+fn tick_decimals((lo, hi): (f64, f64)) -> usize {
+    let step = (hi - lo).abs() / 10.0;
+    if step > 0.0 && step.is_finite() {
+        (-step.log10().floor()).clamp(0.0, 12.0) as usize
+    } else {
+        0
+    }
+}
+
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &LineChart) -> Result<()> {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{err}");
     root.fill(&WHITE).map_err(e)?;
+    let body = root.margin(14, 0, 0, 0).titled(&chart.title, (FONT, 26)).map_err(e)?;
+    let width = body.dim_in_pixel().0;
+    let (plot, legend) = body.split_horizontally(width.saturating_sub(legend_width(chart)));
     let ((x0, x1), (y0, y1)) = chart.ranges();
-    let mut ctx = ChartBuilder::on(&root)
-        .caption(&chart.title, (FONT, 26))
+    let (dx, dy) = (tick_decimals((x0, x1)), tick_decimals((y0, y1)));
+    let x_fmt = move |v: &f64| format!("{v:.dx$}");
+    let y_fmt = move |v: &f64| format!("{v:.dy$}");
+    let mut ctx = ChartBuilder::on(&plot)
         .margin(20)
         .x_label_area_size(60)
         .y_label_area_size(90)
@@ -202,45 +246,78 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &LineChart) -> 
     ctx.configure_mesh()
         .x_desc(chart.x.description())
         .y_desc(chart.y.description())
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .label_style((FONT, 16))
         .axis_desc_style((FONT, 19))
         .light_line_style(RGBColor(238, 238, 238))
         .draw()
         .map_err(e)?;
     draw_reference_lines(&mut ctx, chart, (x0, x1), (y0, y1)).map_err(e)?;
-    for (i, s) in chart.series.iter().enumerate() {
-        let rgb = s.color.map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b));
+    let colors: Vec<RGBColor> = chart
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| s.color.map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b)))
+        .collect();
+    for (s, &rgb) in chart.series.iter().zip(&colors) {
         draw_series(&mut ctx, s, rgb).map_err(e)?;
     }
-    ctx.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.5))
-        .label_font((FONT, 15))
-        .draw()
-        .map_err(e)?;
+    draw_legend(&legend, chart, &colors).map_err(e)?;
     root.present().map_err(e)
 }
 
-type Ctx<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+type Ctx<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
-fn draw_series<DB: DrawingBackend>(ctx: &mut Ctx<'_, DB>, s: &Series, rgb: RGBColor) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+fn draw_series<DB: DrawingBackend>(
+    ctx: &mut Ctx<'_, DB>,
+    s: &Series,
+    rgb: RGBColor,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let style = rgb.stroke_width(2);
-    let legend_line = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 24, y)], style);
     if s.line && s.dashed {
-        ctx.draw_series(DashedLineSeries::new(s.points.iter().copied(), 9, 5, style))?.label(&s.name).legend(legend_line);
+        ctx.draw_series(DashedLineSeries::new(s.points.iter().copied(), 9, 5, style))?;
     } else if s.line {
-        ctx.draw_series(LineSeries::new(s.points.iter().copied(), style))?.label(&s.name).legend(legend_line);
+        ctx.draw_series(LineSeries::new(s.points.iter().copied(), style))?;
     }
     if s.markers {
-        let dots = ctx.draw_series(s.points.iter().map(|&p| Circle::new(p, 5, rgb.filled())))?;
-        if !s.line {
-            dots.label(&s.name).legend(move |(x, y)| Circle::new((x + 12, y), 5, rgb.filled()));
-        }
+        ctx.draw_series(s.points.iter().map(|&p| Circle::new(p, 5, rgb.filled())))?;
     }
     Ok(())
 }
 
+/// The legend in its own column right of the plot, one row per named series (series with an
+/// empty name share the entry of an earlier one and are not listed).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &LineChart,
+    colors: &[RGBColor],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let text = (FONT, 15).into_font().color(&BLACK);
+    let mut y = 40;
+    for (s, &rgb) in chart.series.iter().zip(colors).filter(|(s, _)| !s.name.is_empty()) {
+        let style = rgb.stroke_width(2);
+        if s.line && s.dashed {
+            area.draw(&PathElement::new(vec![(4, y), (13, y)], style))?;
+            area.draw(&PathElement::new(vec![(18, y), (28, y)], style))?;
+        } else if s.line {
+            area.draw(&PathElement::new(vec![(4, y), (28, y)], style))?;
+        }
+        if s.markers {
+            area.draw(&Circle::new((16, y), 5, rgb.filled()))?;
+        }
+        area.draw(&Text::new(s.name.clone(), (36, y - 9), text.clone()))?;
+        y += 24;
+    }
+    Ok(())
+}
+
+/// Dashed grey lines; vertical labels beside the line at 80 % of the height, horizontal labels
+/// above the line at its left end.
 fn draw_reference_lines<DB: DrawingBackend>(
     ctx: &mut Ctx<'_, DB>,
     chart: &LineChart,
@@ -248,18 +325,17 @@ fn draw_reference_lines<DB: DrawingBackend>(
     (y0, y1): (f64, f64),
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let grey = RGBColor(110, 110, 110).stroke_width(1);
-    let text = (FONT, 14).into_font().color(&RGBColor(70, 70, 70));
+    let text = (FONT, 14).into_font().color(&RGBColor(60, 60, 60));
+    let bottom_left = text.clone().pos(Pos::new(HPos::Left, VPos::Bottom));
     for r in chart.vertical.iter().filter(|r| r.value >= x0 && r.value <= x1) {
         ctx.draw_series(DashedLineSeries::new([(r.value, y0), (r.value, y1)], 6, 4, grey))?;
-        ctx.draw_series(std::iter::once(Text::new(format!(" {}", r.label), (r.value, y1 - 0.01 * (y1 - y0)), text.clone())))?;
+        let at = (r.value + 0.005 * (x1 - x0), y0 + 0.8 * (y1 - y0));
+        ctx.draw_series(std::iter::once(Text::new(r.label.clone(), at, bottom_left.clone())))?;
     }
     for r in chart.horizontal.iter().filter(|r| r.value >= y0 && r.value <= y1) {
         ctx.draw_series(DashedLineSeries::new([(x0, r.value), (x1, r.value)], 6, 4, grey))?;
-        let anchor = text.clone().pos(plotters::style::text_anchor::Pos::new(
-            plotters::style::text_anchor::HPos::Right,
-            plotters::style::text_anchor::VPos::Bottom,
-        ));
-        ctx.draw_series(std::iter::once(Text::new(r.label.clone(), (x1, r.value), anchor)))?;
+        let at = (x0 + 0.005 * (x1 - x0), r.value + 0.004 * (y1 - y0));
+        ctx.draw_series(std::iter::once(Text::new(r.label.clone(), at, bottom_left.clone())))?;
     }
     Ok(())
 }

@@ -41,7 +41,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
         args.model.label(),
         "exact periodic steady state",
         &run.train,
-        &run.sharing,
+        Ok(&run.sharing),
+        run.sharing.window_s,
         run.times_s.len(),
     );
     if let Some(dir) = &args.out {

@@ -23,6 +23,7 @@ pub mod mesh;
 pub mod modal;
 pub mod model;
 pub mod solve;
+pub mod study;
 
 mod run;
 pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};

@@ -31,7 +31,8 @@ pub(super) fn motion_shares(system: &System, modes: &UndampedModes, range: Range
         let central = matches!(body.role, BodyRole::Ring | BodyRole::Sun);
         for local in 0..4 {
             let i = body.first_dof + local;
-            let p: f64 = range.clone().map(|r| system.mass[i] * modes.entry(i, r).powi(2)).sum::<f64>() / count;
+            let p: f64 =
+                range.clone().map(|r| system.mass[i] * modes.entry(i, r).powi(2)).sum::<f64>() / count;
             match (central, local) {
                 (false, _) => out.stars += p,
                 (true, 1 | 2) => out.central_translational += p,
@@ -47,7 +48,10 @@ pub(super) fn motion_shares(system: &System, modes: &UndampedModes, range: Range
 /// one even for the lowest modes, whose ω² carries an absolute round-off of about ε ω_max²).
 pub(super) fn energy_shares(system: &System, modes: &UndampedModes, range: Range<usize>) -> EnergyShares {
     let strain = |g: &SparseVector, k: f64| -> f64 {
-        range.clone().map(|r| k * g.entries.iter().map(|&(i, c)| c * modes.entry(i, r)).sum::<f64>().powi(2)).sum()
+        range
+            .clone()
+            .map(|r| k * g.entries.iter().map(|&(i, c)| c * modes.entry(i, r)).sum::<f64>().powi(2))
+            .sum()
     };
     let mut out = EnergyShares { mesh_by_stage: vec![0.0; system.stages.len()], ..EnergyShares::default() };
     for e in &system.elements {
@@ -66,7 +70,10 @@ pub(super) fn energy_shares(system: &System, modes: &UndampedModes, range: Range
         }
     }
     let total = (out.meshes + out.supports + out.couplings + out.shafts).max(f64::MIN_POSITIVE);
-    for v in [&mut out.meshes, &mut out.supports, &mut out.couplings, &mut out.shafts].into_iter().chain(out.mesh_by_stage.iter_mut()) {
+    for v in [&mut out.meshes, &mut out.supports, &mut out.couplings, &mut out.shafts]
+        .into_iter()
+        .chain(out.mesh_by_stage.iter_mut())
+    {
         *v /= total;
     }
     out

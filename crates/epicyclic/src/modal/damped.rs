@@ -129,7 +129,9 @@ fn assign(eigen: &[DampedEigenvalue], weights: &[Vec<f64>], groups: &[Range<usiz
     let mut slot = vec![None; eigen.len()];
     let clusters = clusters(eigen);
     for units in [2, 1] {
-        let same_size = |c: usize, g: usize| clusters[c].len() == groups[g].len() && eigen[clusters[c][0]].units() == units;
+        let same_size = |c: usize, g: usize| {
+            clusters[c].len() == groups[g].len() && eigen[clusters[c][0]].units() == units
+        };
         for (_, c, g) in ranked(&clusters, weights, groups.len(), same_size) {
             let fits = groups[g].clone().all(|m| left[m] >= units);
             if slot[clusters[c][0]].is_none() && fits {
@@ -145,7 +147,8 @@ fn assign(eigen: &[DampedEigenvalue], weights: &[Vec<f64>], groups: &[Range<usiz
         let kind = |k: usize, _: usize| eigen[singles[k][0]].units() == units;
         for (_, k, g) in ranked(&singles, weights, groups.len(), kind) {
             let d = singles[k][0];
-            let room = groups[g].clone().filter(|&m| left[m] >= units).max_by_key(|&m| (left[m], usize::MAX - m));
+            let room =
+                groups[g].clone().filter(|&m| left[m] >= units).max_by_key(|&m| (left[m], usize::MAX - m));
             if let (None, Some(m)) = (slot[d], room) {
                 left[m] -= units;
                 slot[d] = Some(m);

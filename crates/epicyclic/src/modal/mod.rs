@@ -233,7 +233,12 @@ impl ModalAnalysis {
             let class = classify(&motion, &energy, options.share_tolerance);
             let omega = &undamped.natural_frequencies_rad_per_s[range.clone()];
             let mean = omega.iter().sum::<f64>() / omega.len() as f64;
-            groups.push(ModeGroup { first_mode: range.start, multiplicity: range.len(), natural_frequency_rad_per_s: mean, class });
+            groups.push(ModeGroup {
+                first_mode: range.start,
+                multiplicity: range.len(),
+                natural_frequency_rad_per_s: mean,
+                class,
+            });
             for r in range.clone() {
                 modes.push(Mode {
                     index: r,

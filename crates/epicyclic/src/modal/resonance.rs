@@ -44,7 +44,12 @@ pub struct Excitation {
 
 /// The rotation harmonics 1..=`rotation_harmonics` of every rotor and the mesh harmonics
 /// 1..=`mesh_harmonics` of both stages of a star train. Rotors that do not turn are skipped.
-pub fn train_excitations(train: &GearTrain, system: &System, rotation_harmonics: u32, mesh_harmonics: u32) -> Vec<Excitation> {
+pub fn train_excitations(
+    train: &GearTrain,
+    system: &System,
+    rotation_harmonics: u32,
+    mesh_harmonics: u32,
+) -> Vec<Excitation> {
     let mut out = Vec::new();
     for (r, rotor) in system.rotors.iter().enumerate() {
         let ratio = rotor.ratio().abs();
@@ -53,7 +58,12 @@ pub fn train_excitations(train: &GearTrain, system: &System, rotation_harmonics:
         }
         for h in 1..=rotation_harmonics {
             let name = format!("{} {h}×", rotor.name);
-            out.push(Excitation { name, kind: ExcitationKind::Rotation { rotor: r }, harmonic: h, order: f64::from(h) * ratio });
+            out.push(Excitation {
+                name,
+                kind: ExcitationKind::Rotation { rotor: r },
+                harmonic: h,
+                order: f64::from(h) * ratio,
+            });
         }
     }
     let ratio_of = |role: BodyRole| {
@@ -70,7 +80,12 @@ pub fn train_excitations(train: &GearTrain, system: &System, rotation_harmonics:
         }
         for h in 1..=mesh_harmonics {
             let name = format!("{label} {h}×");
-            out.push(Excitation { name, kind: ExcitationKind::Mesh { stage }, harmonic: h, order: f64::from(h) * base });
+            out.push(Excitation {
+                name,
+                kind: ExcitationKind::Mesh { stage },
+                harmonic: h,
+                order: f64::from(h) * base,
+            });
         }
     }
     out
@@ -141,7 +156,11 @@ impl ResonanceMap {
         Ok(Self {
             speed_max_rad_per_s,
             operating_speed_rad_per_s,
-            natural_frequencies_rad_per_s: modes.groups.iter().map(|g| g.natural_frequency_rad_per_s).collect(),
+            natural_frequencies_rad_per_s: modes
+                .groups
+                .iter()
+                .map(|g| g.natural_frequency_rad_per_s)
+                .collect(),
             excitations,
             crossings,
         })

@@ -37,8 +37,14 @@ fn classification_is_invariant_under_rotation_inside_a_degenerate_pair() {
     }
     let tol = 1e-9;
     for g in &groups {
-        let (m0, m1) = (classify::motion_shares(&system, &modes, g.clone()), classify::motion_shares(&system, &rotated, g.clone()));
-        let (e0, e1) = (classify::energy_shares(&system, &modes, g.clone()), classify::energy_shares(&system, &rotated, g.clone()));
+        let (m0, m1) = (
+            classify::motion_shares(&system, &modes, g.clone()),
+            classify::motion_shares(&system, &rotated, g.clone()),
+        );
+        let (e0, e1) = (
+            classify::energy_shares(&system, &modes, g.clone()),
+            classify::energy_shares(&system, &rotated, g.clone()),
+        );
         assert_eq!(classify(&m0, &e0, tol), classify(&m1, &e1, tol));
         assert!((m0.central_translational - m1.central_translational).abs() < 1e-12);
         assert!((m0.central_rotational_axial - m1.central_rotational_axial).abs() < 1e-12);
@@ -48,8 +54,9 @@ fn classification_is_invariant_under_rotation_inside_a_degenerate_pair() {
 
 #[test]
 fn energy_and_motion_shares_sum_to_one() {
-    // Σ_e k_e (g_eᵀφ)² = φᵀKφ = ω² and Σ_i m_i φ_i² = 1 for a mass-normalised mode; 1e-12 covers
-    // the round-off of sums over 32 DOFs and ~30 elements.
+    // Strain shares are normalised by the computed total, so they sum to one by construction and
+    // the per-stage split must add up to the mesh share; the kinetic shares sum to φᵀMφ = 1 only
+    // through the M-orthonormality of the shapes. 1e-12 covers the round-off of sums over 32 DOFs.
     let analysis = ModalAnalysis::new(&paper_system()).expect("modal");
     for m in &analysis.modes {
         let e = &m.energy;
@@ -79,7 +86,12 @@ fn stiffness_proportional_damping_gives_zeta_equal_to_beta_omega_over_two() {
     for m in &analysis.modes {
         let d = m.damping.expect("every mode is matched");
         let expected = beta * m.natural_frequency_rad_per_s / 2.0;
-        assert!((d.damping_ratio - expected).abs() <= 1e-9 * expected, "mode {}: {} vs {expected}", m.index, d.damping_ratio);
+        assert!(
+            (d.damping_ratio - expected).abs() <= 1e-9 * expected,
+            "mode {}: {} vs {expected}",
+            m.index,
+            d.damping_ratio
+        );
         assert!((d.natural_frequency_rad_per_s / m.natural_frequency_rad_per_s - 1.0).abs() < 1e-9);
         assert!(d.overlap > 1.0 - 1e-9);
     }

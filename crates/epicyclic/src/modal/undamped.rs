@@ -47,7 +47,8 @@ pub fn undamped_modes(system: &System) -> Result<UndampedModes, ModalError> {
             reduced.set(i, j, inv_sqrt_m[i] * k.get(i, j) * inv_sqrt_m[j]);
         }
     }
-    let (lambda, psi) = symmetric_eigen(&reduced).ok_or(ModalError::EigenFailed { what: "undamped".into() })?;
+    let (lambda, psi) =
+        symmetric_eigen(&reduced).ok_or(ModalError::EigenFailed { what: "undamped".into() })?;
     if let Some(&bad) = lambda.iter().find(|l| !(**l > 0.0 && l.is_finite())) {
         return Err(ModalError::NotPositiveDefinite { eigenvalue: bad });
     }

@@ -50,6 +50,10 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("paper", "the paper's two-stage asymmetric (20°/30°) star train, Table 2 data, SunAnchored (default)"),
     ("symmetric20", "as `paper` with symmetric 20°/20° teeth in both stages (Table 1 SGSPA)"),
     ("paper-compat", "as `paper` with the paper's double-anchored torsional springs (PaperCompat)"),
+    (
+        "adams-verification",
+        "the paper's ADAMS run (§VII): RingAnchored, 0.01 s speed and torque ramps, IMPACT law, contact-line stiffness, 0.5 s",
+    ),
 ];
 
 /// The built-in preset `name`.
@@ -62,12 +66,49 @@ pub fn preset(name: &str) -> Result<TrainSpec, ModelError> {
             spec.stage2.drive_pressure_angle_deg = 20.0;
         }
         "paper-compat" => spec.anchor = AnchorMode::PaperCompat,
+        "adams-verification" => adams_verification(&mut spec),
         _ => {
             let known = PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ");
             return Err(ModelError::UnknownPreset { name: name.to_string(), known });
         }
     }
     Ok(spec)
+}
+
+/// MODEL.md §10.3 `AdamsVerification` (A20): a very stiff input shaft stands in for the prescribed
+/// input motion; speed 0 → 17 r/min and load torque 0 → 3.5e4 N·m (the "rated load torque" read as
+/// the output torque, T_in = 2.8e5 N·m) both by STEP over 0.01 s; IMPACT law with the paper's
+/// stiffnesses in N/m^1.5; the contact-line stiffness factor on k; Table 2 errors kept; q(0) = 0;
+/// 0.5 s with output every 1 ms and a partial-period LSC window [0.1, 0.5] s. Δt = 1e-5 s resolves
+/// the contact dynamics (§8.3).
+fn adams_verification(spec: &mut TrainSpec) {
+    spec.anchor = AnchorMode::RingAnchored;
+    spec.shafts.input_stiffness_n_per_m = 1e13;
+    spec.operating.input_torque_nm = 2.8e5;
+    spec.operating.load_torque_nm = Some(3.5e4);
+    spec.operating.speed_ramp_s = Some(0.01);
+    spec.operating.torque_ramp_s = Some(0.01);
+    for (stage, k) in [(&mut spec.stage1, 2.85e10), (&mut spec.stage2, 3.10e10)] {
+        stage.law = MeshLawSpec::Impact {
+            stiffness: k,
+            exponent: 1.5,
+            max_damping_ns_per_m: 1e6,
+            full_damping_depth_mm: 0.1,
+        };
+        stage.stiffness_model = StiffnessModel::ContactLine;
+    }
+    spec.simulation = SimulationSpec {
+        method: IntegratorKind::Hht,
+        window_start_s: 0.1,
+        window_periods: 1,
+        window_end_s: Some(0.5),
+        dt_s: 1e-5,
+        output_dt_s: Some(1e-3),
+        hht_alpha: -0.05,
+        rtol: 1e-3,
+        atol: 1e-6,
+        initial: InitialState::Zero,
+    };
 }
 
 impl TrainSpec {

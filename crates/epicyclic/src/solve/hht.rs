@@ -29,7 +29,9 @@ pub(crate) struct Hht<'a> {
     q_prev: Vec<f64>,
     v_prev: Vec<f64>,
     a_prev: Vec<f64>,
-    /// (1+α)F0(t) − f at the current step end is not stored; keep f and F0 separately.
+    f_prev: Vec<f64>,
+    load_prev: Vec<f64>,
+    /// Internal force f and loads F0 at the current time.
     f_n: Vec<f64>,
     load_n: Vec<f64>,
     base: Matrix,
@@ -99,6 +101,8 @@ impl<'a> Hht<'a> {
             q_prev: q0.to_vec(),
             v_prev: v0.to_vec(),
             a_prev: a,
+            f_prev: f_n.clone(),
+            load_prev: load_n.clone(),
             f_n,
             load_n,
             jac: base.clone(),
@@ -112,9 +116,79 @@ impl<'a> Hht<'a> {
         })
     }
 
+    /// Advances the current state by h to time t1 (Newton on the acceleration).
+    fn advance(&mut self, t1: f64, h: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
+        let (beta, gamma) = (self.beta, self.gamma);
+        for i in 0..self.q.len() {
+            self.q_tilde[i] = self.q[i] + h * self.v[i] + h * h * (0.5 - beta) * self.a[i];
+            self.v_tilde[i] = self.v[i] + h * (1.0 - gamma) * self.a[i];
+        }
+        self.ev.set_time(t1);
+        self.ev.loads(&mut self.load1);
+        let mut a1 = std::mem::take(&mut self.a);
+        let mut iterations = 0;
+        let outcome = loop {
+            self.residual(&a1, h, stats);
+            iterations += 1;
+            stats.newton_iterations += 1;
+            if !self.linear {
+                self.jac.clone_from(&self.base);
+                self.add_scaled_mass_and_structure(h);
+                let (kc, cc) = ((1.0 + self.alpha) * beta * h * h, (1.0 + self.alpha) * gamma * h);
+                self.ev.add_mesh_tangent(kc, cc, &mut self.jac);
+                stats.factorizations += 1;
+                if !self.lu.factor(&self.jac) {
+                    break Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t1 });
+                }
+            }
+            self.r.iter_mut().for_each(|x| *x = -*x);
+            self.lu.solve_in_place(&mut self.r);
+            let mut largest: f64 = 0.0;
+            for (ai, di) in a1.iter_mut().zip(&self.r) {
+                *ai += di;
+                largest = largest.max(di.abs());
+            }
+            let correction = largest * beta * h * h;
+            if self.linear || correction < NEWTON_TOL_M {
+                break Ok(());
+            }
+            if iterations >= NEWTON_MAX || !correction.is_finite() {
+                break Err(IntegrationError::NewtonDiverged { t_s: t1, iterations, correction_m: correction });
+            }
+        };
+        if outcome.is_ok() {
+            // final state and its internal force
+            self.residual(&a1, h, stats);
+            std::mem::swap(&mut self.f_n, &mut self.f1);
+            std::mem::swap(&mut self.load_n, &mut self.load1);
+        }
+        self.a = a1;
+        outcome
+    }
+
+    /// For a nonlinear system `base` holds M only when sub-stepping changes h; adds the
+    /// structural part (1+α)(γ h C_s + β h² K_s) for the step h.
+    fn add_scaled_mass_and_structure(&mut self, h: f64) {
+        if h == self.dt {
+            return;
+        }
+        let sys = self.ev.system();
+        let n = self.q.len();
+        let al = 1.0 + self.alpha;
+        let (kc, cc) = (al * self.beta * h * h, al * self.gamma * h);
+        let (kd, cd) = (al * self.beta * self.dt * self.dt, al * self.gamma * self.dt);
+        for j in 0..n {
+            for i in 0..n {
+                let ks = sys.stiffness_structural.get(i, j);
+                let cs = sys.damping_structural.get(i, j);
+                self.jac.add(i, j, (kc - kd) * ks + (cc - cd) * cs);
+            }
+        }
+    }
+
     /// r = M a + (1+α) f(q(a), v(a), t₁) − α fₙ − (1+α) F0(t₁) + α F0ₙ, with q, v from the corrector.
-    fn residual(&mut self, a1: &[f64], stats: &mut RunStats) {
-        let (b2, g1) = (self.beta * self.dt * self.dt, self.gamma * self.dt);
+    fn residual(&mut self, a1: &[f64], h: f64, stats: &mut RunStats) {
+        let (b2, g1) = (self.beta * h * h, self.gamma * h);
         for i in 0..a1.len() {
             self.q[i] = self.q_tilde[i] + b2 * a1[i];
             self.v[i] = self.v_tilde[i] + g1 * a1[i];
@@ -138,55 +212,39 @@ impl Stepper for Hht<'_> {
         (&self.q, &self.v)
     }
 
+    /// One step of Δt. When Newton's method fails on a non-smooth law (contact onset or loss inside
+    /// the step), the step is retried as 2, 4, … up to 256 equal sub-steps from the same start.
     fn step(&mut self, _t_limit: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
-        let (dt, beta, gamma) = (self.dt, self.beta, self.gamma);
-        let t1 = (self.n_steps + 1) as f64 * dt;
+        let t0 = self.time();
         self.q_prev.copy_from_slice(&self.q);
         self.v_prev.copy_from_slice(&self.v);
         self.a_prev.copy_from_slice(&self.a);
-        for i in 0..self.q.len() {
-            self.q_tilde[i] = self.q_prev[i] + dt * self.v_prev[i] + dt * dt * (0.5 - beta) * self.a_prev[i];
-            self.v_tilde[i] = self.v_prev[i] + dt * (1.0 - gamma) * self.a_prev[i];
-        }
-        self.ev.set_time(t1);
-        self.ev.loads(&mut self.load1);
-        let mut a1 = std::mem::take(&mut self.a);
-        let mut iterations = 0;
+        self.f_prev.copy_from_slice(&self.f_n);
+        self.load_prev.copy_from_slice(&self.load_n);
+        let mut pieces: u32 = 1;
         loop {
-            self.residual(&a1, stats);
-            iterations += 1;
-            stats.newton_iterations += 1;
-            if !self.linear {
-                self.jac.clone_from(&self.base);
-                let (kc, cc) = ((1.0 + self.alpha) * beta * dt * dt, (1.0 + self.alpha) * gamma * dt);
-                self.ev.add_mesh_tangent(kc, cc, &mut self.jac);
-                stats.factorizations += 1;
-                if !self.lu.factor(&self.jac) {
-                    self.a = a1;
-                    return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t1 });
+            let h = self.dt / f64::from(pieces);
+            let mut result = Ok(());
+            for k in 0..pieces {
+                result = self.advance(t0 + f64::from(k + 1) * h, h, stats);
+                if result.is_err() {
+                    break;
                 }
             }
-            self.r.iter_mut().for_each(|x| *x = -*x);
-            self.lu.solve_in_place(&mut self.r);
-            let mut largest: f64 = 0.0;
-            for (ai, di) in a1.iter_mut().zip(&self.r) {
-                *ai += di;
-                largest = largest.max(di.abs());
-            }
-            let correction = largest * beta * dt * dt;
-            if self.linear || correction < NEWTON_TOL_M {
-                break;
-            }
-            if iterations >= NEWTON_MAX || !correction.is_finite() {
-                self.a = a1;
-                return Err(IntegrationError::NewtonDiverged { t_s: t1, iterations, correction_m: correction });
+            match result {
+                Ok(()) => break,
+                Err(e) if self.linear || pieces >= 256 => return Err(e),
+                Err(_) => {
+                    self.q.copy_from_slice(&self.q_prev);
+                    self.v.copy_from_slice(&self.v_prev);
+                    self.a.copy_from_slice(&self.a_prev);
+                    self.f_n.copy_from_slice(&self.f_prev);
+                    self.load_n.copy_from_slice(&self.load_prev);
+                    pieces *= 2;
+                    stats.rejected_steps += 1;
+                }
             }
         }
-        // final state and its internal force
-        self.residual(&a1, stats);
-        self.a = a1;
-        std::mem::swap(&mut self.f_n, &mut self.f1);
-        std::mem::swap(&mut self.load_n, &mut self.load1);
         self.n_steps += 1;
         stats.accepted_steps += 1;
         Ok(())
