@@ -509,3 +509,52 @@ fn plot_map(stem: &Path, report: &Report) -> Result<()> {
 fn first_of_group(report: &Report, group: usize) -> usize {
     report.modes.iter().find(|m| m.group == group).map_or(0, |m| m.mode)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(out: Option<PathBuf>, count: Option<usize>, speed_max_rpm: Option<f64>) -> ModesArgs {
+        let model = ModelArgs { model: None, preset: None, set: Vec::new() };
+        ModesArgs { model, count, format: Format::Json, out, plot: true, speed_max_rpm }
+    }
+
+    #[test]
+    fn modes_command_writes_shapes_crossings_and_the_resonance_map() {
+        let dir = std::env::temp_dir().join(format!("epicyclic-modes-test-{}", std::process::id()));
+        run(&args(Some(dir.clone()), Some(8), None)).expect("modes runs");
+        for file in [
+            "modes.json",
+            "modes.csv",
+            "mode_shapes.csv",
+            "crossings.csv",
+            "resonance_map.png",
+            "resonance_map.svg",
+        ] {
+            assert!(dir.join(file).is_file(), "{file} not written");
+        }
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("modes.json")).expect("read"))
+                .expect("valid JSON");
+        assert_eq!(json["shapes"].as_array().map(Vec::len), Some(8));
+        assert_eq!(json["dofs"].as_array().map(Vec::len), Some(32));
+        assert!((json["modes"][0]["frequency_hz"].as_f64().unwrap_or(0.0) - 1594.47).abs() < 0.01);
+        let shapes = std::fs::read_to_string(dir.join("mode_shapes.csv")).expect("read");
+        assert_eq!(shapes.lines().count(), 33, "header + one row per DOF");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn bad_count_and_speed_are_input_errors() {
+        for a in [args(None, Some(0), None), args(None, None, Some(-1.0)), args(None, None, Some(f64::NAN))] {
+            let err = run(&a).expect_err("refused");
+            assert!(err.chain().any(|c| c.is::<InputError>()), "{err:#}");
+        }
+    }
+
+    #[test]
+    fn degenerate_groups_are_shown_as_a_span_of_mode_numbers() {
+        assert_eq!(mode_span(4, 1), "4");
+        assert_eq!(mode_span(2, 2), "2–3");
+    }
+}

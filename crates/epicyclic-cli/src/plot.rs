@@ -38,7 +38,8 @@ pub struct Axis {
     pub label: String,
     /// Unit, e.g. `Hz`.
     pub unit: String,
-    /// Fixed (min, max); `None` fits the series and reference lines.
+    /// Fixed (min, max); `None` (or an empty or non-finite range) fits the series and reference
+    /// lines with 5 % padding.
     pub range: Option<(f64, f64)>,
 }
 
@@ -181,7 +182,11 @@ impl LineChart {
             .iter()
             .flat_map(|s| s.points.iter().map(|p| p.1))
             .chain(self.horizontal.iter().map(|r| r.value));
-        (self.x.range.unwrap_or_else(|| fit(xs)), self.y.range.unwrap_or_else(|| fit(ys)))
+        let valid = |r: &(f64, f64)| r.0.is_finite() && r.1.is_finite() && r.0 < r.1;
+        (
+            self.x.range.filter(valid).unwrap_or_else(|| fit(xs)),
+            self.y.range.filter(valid).unwrap_or_else(|| fit(ys)),
+        )
     }
 }
 
@@ -338,4 +343,44 @@ fn draw_reference_lines<DB: DrawingBackend>(
         ctx.draw_series(std::iter::once(Text::new(r.label.clone(), at, bottom_left.clone())))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_use_as_many_decimals_as_the_spacing_needs() {
+        assert_eq!(tick_decimals((0.0, 7000.0)), 0);
+        assert_eq!(tick_decimals((0.0, 0.5)), 2);
+        assert_eq!(tick_decimals((1.0, 1.0)), 0);
+    }
+
+    #[test]
+    fn fitted_ranges_pad_the_data_and_survive_degenerate_input() {
+        assert_eq!(fit([0.0, 10.0].into_iter()), (-0.5, 10.5));
+        assert_eq!(fit(std::iter::empty()), (0.0, 1.0));
+        assert_eq!(fit([2.0, f64::NAN].into_iter()), (1.0, 3.0));
+    }
+
+    #[test]
+    fn a_chart_is_written_as_png_and_svg_with_the_embedded_font() {
+        let dir = std::env::temp_dir().join(format!("epicyclic-plot-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let mut chart =
+            LineChart::new("test", Axis::new("time", "s"), Axis::new("force", "kN").with_range(0.0, 0.0));
+        chart.push(Series::line("a", vec![(0.0, 1.0), (1.0, 2.0)]));
+        chart.push(Series::line("", vec![(0.0, 2.0), (1.0, 1.0)]).dashed().colored((10, 20, 30)));
+        chart.push(Series::markers("b", vec![(0.5, 1.5)]));
+        chart.vline(0.25, "start");
+        chart.hline(1.5, "mean");
+        let [png, svg] = chart.write(&dir.join("chart")).expect("drawn");
+        let png_bytes = std::fs::read(&png).expect("png written");
+        assert_eq!(&png_bytes[1..4], b"PNG");
+        let svg_text = std::fs::read_to_string(&svg).expect("svg written");
+        for text in ["time [s]", "force [kN]", "start", "mean", "test"] {
+            assert!(svg_text.contains(text), "{text} missing from the SVG");
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -122,3 +122,48 @@ fn presets_are_listed() {
         assert!(text.lines().any(|l| l.starts_with(name)), "{text}");
     }
 }
+
+#[test]
+fn simulate_adams_verification_runs_to_the_end_and_streams_the_time_series() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-adams-{}", std::process::id()));
+    let o = epicyclic(&["simulate", "--preset", "adams-verification", "--out", dir.to_str().expect("path")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("solver: Completed at t = 0.5000 s"), "{text}");
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("time series");
+    // output every 1 ms from 0 to 0.5 s inclusive, plus the header
+    assert_eq!(csv.lines().count(), 1 + 501);
+    let first: Vec<f64> = csv.lines().nth(1).expect("row").split(',').map(|v| v.parse().expect("number")).collect();
+    let last: Vec<f64> = csv.lines().last().expect("row").split(',').map(|v| v.parse().expect("number")).collect();
+    assert_eq!(first[0], 0.0);
+    assert!((last[0] - 0.5).abs() < 1e-12);
+    // forces start near zero and end near the rated mean load (≈ 449 kN stage 1, 225 kN stage 2)
+    assert!(first[1..7].iter().all(|&f| f < 5e3), "{first:?}");
+    assert!(last[1..4].iter().all(|&f| f > 3.5e5 && f < 5.5e5), "{last:?}");
+}
+
+#[test]
+fn simulate_with_a_bad_window_exits_with_code_2() {
+    assert_bad_input(&["simulate", "--window", "0.5:0.2"], "--window");
+    assert_bad_input(&["simulate", "--set", "simulation.hht_alpha=0.5"], "simulation.hht_alpha");
+}
+
+#[test]
+fn unstable_explicit_run_exits_with_a_message_naming_time_and_dof() {
+    let o = epicyclic(&["simulate", "--method", "dopri5", "--fixed-step", "1e-4", "--t-end", "0.1"]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(e.contains("unstable at t =") && e.contains("degree of freedom"), "{e}");
+}
+
+#[test]
+fn export_system_writes_matrices_and_mesh_vectors() {
+    let path = std::env::temp_dir().join(format!("epicyclic-export-{}.json", std::process::id()));
+    let o = epicyclic(&["export-system", "--out", path.to_str().expect("path")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("file")).expect("json");
+    assert_eq!(v["mass"].as_array().map(Vec::len), Some(32));
+    assert_eq!(v["stiffness"].as_array().map(Vec::len), Some(32));
+    assert_eq!(v["meshes"].as_array().map(Vec::len), Some(6));
+    assert_eq!(v["linear_time_invariant"], serde_json::Value::Bool(true));
+}

@@ -92,5 +92,8 @@ fn balanced_state_matrix_has_the_textbook_eigenvalues() {
             d.value
         );
     }
-    assert_eq!(textbook.values.iter().filter(|z| z.im >= 0.0).count(), analysis.damped.len());
+    // Same count of eigenvalues with Im λ ≥ 0, once round-off imaginary parts of double real
+    // eigenvalues (|Im λ| ≤ 1e-7 |λ|, as in the library) are treated as real.
+    let upper = textbook.values.iter().filter(|z| z.im >= -1e-7 * z.re.hypot(z.im)).count();
+    assert_eq!(upper, analysis.damped.len());
 }

@@ -143,11 +143,13 @@ fn value_of_the_wrong_type_is_an_error_naming_the_path() {
 
 #[test]
 fn default_method_is_exact_for_linear_time_invariant_models_and_hht_otherwise() {
-    let lti = Sweep::new(paper(), Grid::new(vec![axis("stage1.drive_pressure_angle_deg=20,30")]).expect("grid"))
-        .expect("sweep");
+    let lti =
+        Sweep::new(paper(), Grid::new(vec![axis("stage1.drive_pressure_angle_deg=20,30")]).expect("grid"))
+            .expect("sweep");
     assert_eq!(lti.method(), SweepMethod::Exact);
-    let nonlinear = Sweep::new(paper(), Grid::new(vec![axis(r#"stage1.law={kind="ContactLoss"}"#)]).expect("grid"))
-        .expect("sweep");
+    let nonlinear =
+        Sweep::new(paper(), Grid::new(vec![axis(r#"stage1.law={kind="ContactLoss"}"#)]).expect("grid"))
+            .expect("sweep");
     assert_eq!(nonlinear.method(), SweepMethod::Hht);
     assert_eq!(nonlinear.with_method(SweepMethod::DormandPrince).method(), SweepMethod::DormandPrince);
     assert_eq!("dopri5".parse::<SweepMethod>(), Ok(SweepMethod::DormandPrince));

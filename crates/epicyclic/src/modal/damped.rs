@@ -12,6 +12,8 @@ use crate::math::{general_eigen, Complex, Matrix};
 use std::ops::Range;
 
 /// One state-space eigenvalue λ (Im λ ≥ 0; conjugates omitted) and the mode it was matched to.
+/// The state-space problem has 2n eigenvalues: an oscillating damped mode is one conjugate pair
+/// (listed once), an over-damped one two real eigenvalues (both listed).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct DampedEigenvalue {
     /// λ [rad/s]: free motion ∝ e^{λ t}.
@@ -59,8 +61,9 @@ pub(super) fn damped_modes(
     let mut eigen = Vec::new();
     let mut weights = Vec::new();
     for (value, vector) in evd.values.iter().zip(&evd.vectors) {
+        let value = snap_to_real(*value);
         if value.im >= 0.0 {
-            eigen.push(DampedEigenvalue { value: *value, mode: None });
+            eigen.push(DampedEigenvalue { value, mode: None });
             weights.push(group_weights(&vector[..n], modes, groups));
         }
     }
@@ -78,6 +81,21 @@ pub(super) fn damped_modes(
         e.mode = *slot;
     }
     Ok((eigen, damping))
+}
+
+/// |Im λ| ≤ this × |λ| is round-off of a real eigenvalue: a double real eigenvalue (the two
+/// copies of a degenerate over-damped mode) may come out of the Schur iteration as a conjugate
+/// pair with a tiny imaginary part. Only ζ within ~1e-14 of 1 could be affected, which is
+/// critical damping to every practical purpose.
+const REAL_TOLERANCE: f64 = 1e-7;
+
+/// λ with a round-off imaginary part set to zero (both members of such a pair become real).
+fn snap_to_real(z: Complex) -> Complex {
+    if z.im.abs() <= REAL_TOLERANCE * z.abs() {
+        Complex { re: z.re, im: 0.0 }
+    } else {
+        z
+    }
 }
 
 /// `[[0, Ω], [−Ω, −Φᵀ C Φ]]` (2n × 2n).

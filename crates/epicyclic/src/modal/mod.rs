@@ -3,16 +3,21 @@
 //! **Undamped modes.** `K φ = ω² M φ` with M diagonal and positive. With
 //! `K̃ = M^{-1/2} K M^{-1/2}` (symmetric) and its orthonormal eigenvectors ψ, the mode shapes are
 //! `φ_r = M^{-1/2} ψ_r`, mass-normalised: `Φᵀ M Φ = I` and `Φᵀ K Φ = diag(ω_r²)`. Frequencies are
-//! angular, in rad/s, ascending. A shape has units kg^{-1/2} (u entries in m per √kg of modal
-//! mass, like x, y, z); its sign is fixed so that its largest entry is positive.
+//! angular, in rad/s, ascending. Shapes carry units kg^{-1/2} (q = Φ η with modal coordinates η
+//! in m·√kg); the sign of each is fixed so that its largest entry is positive.
 //!
 //! **Damped modes.** The 2n eigenvalues of the state matrix `[[0, I], [−M⁻¹K, −M⁻¹C]]`. They are
 //! computed from the similar, better balanced matrix `[[0, Ω], [−Ω, −Φᵀ C Φ]]` with
 //! `Ω = diag(ω_r)` (state `(Ω η, η̇)` in the modal coordinates q = Φ η), which has the same
 //! eigenvalues. An under-damped pair `λ = −ζ ω_n ± i ω_n √(1−ζ²)` gives the natural frequency
 //! `ω_n = |λ|`, the damping ratio `ζ = −Re λ / |λ|`, the damped frequency `Im λ` and the decay time
-//! constant `τ = −1 / Re λ` (amplitude ∝ e^{−t/τ}). Each damped eigenvalue is matched to the
-//! undamped mode group that carries most of its modal displacement |η_r|².
+//! constant `τ = −1 / Re λ` (amplitude ∝ e^{−t/τ}); an over-damped mode gives two real
+//! eigenvalues λ₁, λ₂ with `ω_n = √(λ₁λ₂)`, `ζ = −(λ₁+λ₂)/(2ω_n) > 1`. Each damped eigenvalue is
+//! matched to an undamped mode by where its modal displacement |η_r|² lies (each mode takes one
+//! oscillating or two real eigenvalues; copies of a degenerate eigenvalue go to the modes of one
+//! degenerate group). The match is exact for proportional damping; [`ModalDamping::overlap`]
+//! says how clean it is when damping couples the modes (the default mesh damping of 1e6 N·s/m
+//! over-damps several mesh modes, ζ up to ≈ 4).
 //!
 //! **Classes** (for equally spaced stars; Lin & Parker's planetary mode types, extended to the
 //! compound star train): the DOFs of the central members (ring and sun) decide:
@@ -33,6 +38,16 @@
 //! **Resonance map** ([`ResonanceMap`]): for this fixed-carrier linear model the natural
 //! frequencies do not depend on speed; every excitation is a line ω = order · Ω_I through the
 //! origin, and a mode is crossed at Ω_I = ω_r / order.
+//!
+//! ```
+//! use epicyclic::modal::{ModalAnalysis, ModeClass};
+//! let spec = epicyclic::model::preset("paper").unwrap();
+//! let system = epicyclic::assembly::assemble(&spec.validate().unwrap()).unwrap();
+//! let modal = ModalAnalysis::new(&system).unwrap();
+//! let lowest = &modal.modes[0];
+//! assert!((lowest.natural_frequency_rad_per_s / std::f64::consts::TAU - 1594.47).abs() < 0.01);
+//! assert_eq!((lowest.class, modal.modes[1].multiplicity), (ModeClass::RotationalAxial, 2));
+//! ```
 
 mod classify;
 mod damped;
@@ -207,7 +222,8 @@ pub struct ModalAnalysis {
     pub modes: Vec<Mode>,
     /// Frequency groups, ascending.
     pub groups: Vec<ModeGroup>,
-    /// State-space eigenvalues with Im λ ≥ 0 (one per conjugate pair, every real one).
+    /// State-space eigenvalues with Im λ ≥ 0 (one per conjugate pair, every real one; an
+    /// imaginary part below 1e-7 |λ| is round-off of a double real eigenvalue and set to 0).
     pub damped: Vec<DampedEigenvalue>,
     /// The options used.
     pub options: ModalOptions,

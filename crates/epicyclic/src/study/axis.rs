@@ -96,9 +96,8 @@ impl Axis {
     /// Reads `PATH=START:STOP:COUNT` or `PATH=V1,V2,...` (see the [module docs](super)).
     pub fn parse(text: &str) -> Result<Self, StudyError> {
         let bad = |reason: &str| StudyError::BadAxis { text: text.to_string(), reason: reason.to_string() };
-        let (path, rhs) = text
-            .split_once('=')
-            .ok_or_else(|| bad("expected PATH=START:STOP:COUNT or PATH=V1,V2,..."))?;
+        let (path, rhs) =
+            text.split_once('=').ok_or_else(|| bad("expected PATH=START:STOP:COUNT or PATH=V1,V2,..."))?;
         let (path, rhs) = (path.trim(), rhs.trim());
         if rhs.is_empty() {
             return Err(bad("no values after `=`"));
@@ -172,7 +171,8 @@ fn check_path(path: &str) -> Result<(), String> {
     if path.is_empty() {
         return Err("empty path before `=`".to_string());
     }
-    if let Some(c) = path.chars().find(|c| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'))) {
+    if let Some(c) = path.chars().find(|c| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']')))
+    {
         return Err(format!("`{c}` cannot appear in a field path"));
     }
     Ok(())

@@ -36,7 +36,8 @@ impl Sweep {
         F: FnMut(SweepRow) -> ControlFlow<()>,
     {
         let todo: Vec<usize> = (0..self.len()).filter(|i| !skip.contains(i)).collect();
-        let mut report = RunReport { skipped: self.len() - todo.len(), delivered: 0, failed: 0, stopped: false };
+        let mut report =
+            RunReport { skipped: self.len() - todo.len(), delivered: 0, failed: 0, stopped: false };
         let mut deliver = |row: SweepRow, report: &mut RunReport| {
             report.delivered += 1;
             report.failed += usize::from(!row.is_ok());

@@ -136,7 +136,8 @@ impl RowLayout {
                         .map_or((&empty, &empty, &empty), |s| (&s.star_max, &s.star_min, &s.mean_force_n));
                     for values in [max, min, mean] {
                         out.extend(
-                            (0..self.stars).map(|i| values.get(i).map_or_else(String::new, |&v| format_float(v))),
+                            (0..self.stars)
+                                .map(|i| values.get(i).map_or_else(String::new, |&v| format_float(v))),
                         );
                     }
                 }
