@@ -10,6 +10,7 @@ mod plot;
 mod run_cmd;
 mod simulate_cmd;
 mod sweep;
+mod verify;
 
 use clap::{Parser, Subcommand};
 
@@ -34,6 +35,8 @@ enum Command {
     Simulate(simulate_cmd::SimulateArgs),
     /// Parameter study over a grid of model fields, in parallel, resumable.
     Sweep(sweep::SweepArgs),
+    /// Verify the lumped model against the independent tooth-contact multibody model.
+    Verify(verify::VerifyArgs),
     /// Natural frequencies, mode classes and the resonance map.
     Modes(modes::ModesArgs),
     /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
@@ -53,6 +56,7 @@ fn main() {
         Command::ShowModel(args) => input::show_model(&args),
         Command::Simulate(args) => simulate_cmd::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Verify(args) => verify::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::ExportSystem(args) => export::run(&args),
     };
