@@ -95,7 +95,11 @@ impl<'a> Summary<'a> {
             )?;
         }
         let Some(sharing) = self.sharing else {
-            writeln!(out, "load sharing UNDEFINED: {}", self.sharing_error.as_deref().unwrap_or("no samples"))?;
+            writeln!(
+                out,
+                "load sharing UNDEFINED: {}",
+                self.sharing_error.as_deref().unwrap_or("no samples")
+            )?;
             return Ok(());
         };
         writeln!(
@@ -145,7 +149,8 @@ pub struct TimeSeriesWriter<'a> {
 impl<'a> TimeSeriesWriter<'a> {
     /// Creates the file and writes the header.
     pub fn create(path: &Path, system: &'a System) -> Result<Self> {
-        let mut writer = csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
+        let mut writer =
+            csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
         let mut header = vec!["t_s".to_string()];
         for m in &system.meshes {
             header.push(format!("force_stage{}_star{}_n", m.stage + 1, m.star + 1));

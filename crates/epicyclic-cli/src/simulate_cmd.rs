@@ -77,8 +77,10 @@ fn bad(msg: String) -> anyhow::Error {
 }
 
 fn window(text: &str) -> Result<(f64, f64)> {
-    let (a, b) = text.split_once(':').ok_or_else(|| bad(format!("--window {text}: expected T0:T1 in seconds")))?;
-    let parse = |s: &str| s.trim().parse::<f64>().map_err(|_| bad(format!("--window {text}: `{s}` is not a number")));
+    let (a, b) =
+        text.split_once(':').ok_or_else(|| bad(format!("--window {text}: expected T0:T1 in seconds")))?;
+    let parse =
+        |s: &str| s.trim().parse::<f64>().map_err(|_| bad(format!("--window {text}: `{s}` is not a number")));
     let (t0, t1) = (parse(a)?, parse(b)?);
     if !(t0 >= 0.0 && t1 > t0) {
         return Err(bad(format!("--window {text}: need 0 ≤ T0 < T1")));
@@ -166,7 +168,9 @@ fn method_name(m: &Method) -> String {
         Method::DormandPrince { rtol, atol, fixed_step_s: None, .. } => {
             format!("Dormand–Prince 5(4) (rtol = {rtol:e}, atol = {atol:e})")
         }
-        Method::DormandPrince { fixed_step_s: Some(h), .. } => format!("Dormand–Prince 5(4), fixed step {h:e} s"),
+        Method::DormandPrince { fixed_step_s: Some(h), .. } => {
+            format!("Dormand–Prince 5(4), fixed step {h:e} s")
+        }
     }
 }
 
@@ -204,7 +208,9 @@ struct Progress {
 impl Progress {
     fn new(t_end: f64) -> Self {
         let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
-        if let Ok(style) = ProgressStyle::with_template("{spinner} simulated {msg} [{bar:40}] {percent}% eta {eta}") {
+        if let Ok(style) =
+            ProgressStyle::with_template("{spinner} simulated {msg} [{bar:40}] {percent}% eta {eta}")
+        {
             bar.set_style(style);
         }
         Self { bar, start: Instant::now(), t_end, shown: false }

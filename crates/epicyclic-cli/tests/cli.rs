@@ -133,8 +133,10 @@ fn simulate_adams_verification_runs_to_the_end_and_streams_the_time_series() {
     let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("time series");
     // output every 1 ms from 0 to 0.5 s inclusive, plus the header
     assert_eq!(csv.lines().count(), 1 + 501);
-    let first: Vec<f64> = csv.lines().nth(1).expect("row").split(',').map(|v| v.parse().expect("number")).collect();
-    let last: Vec<f64> = csv.lines().last().expect("row").split(',').map(|v| v.parse().expect("number")).collect();
+    let first: Vec<f64> =
+        csv.lines().nth(1).expect("row").split(',').map(|v| v.parse().expect("number")).collect();
+    let last: Vec<f64> =
+        csv.lines().last().expect("row").split(',').map(|v| v.parse().expect("number")).collect();
     assert_eq!(first[0], 0.0);
     assert!((last[0] - 0.5).abs() < 1e-12);
     // forces start near zero and end near the rated mean load (≈ 449 kN stage 1, 225 kN stage 2)
@@ -161,7 +163,8 @@ fn export_system_writes_matrices_and_mesh_vectors() {
     let path = std::env::temp_dir().join(format!("epicyclic-export-{}.json", std::process::id()));
     let o = epicyclic(&["export-system", "--out", path.to_str().expect("path")]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("file")).expect("json");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("file")).expect("json");
     assert_eq!(v["mass"].as_array().map(Vec::len), Some(32));
     assert_eq!(v["stiffness"].as_array().map(Vec::len), Some(32));
     assert_eq!(v["meshes"].as_array().map(Vec::len), Some(6));

@@ -15,11 +15,15 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn time<F: FnMut()>(runs: usize, mut f: F) -> f64 {
-    median((0..runs).map(|_| {
-        let t = Instant::now();
-        f();
-        t.elapsed().as_secs_f64()
-    }).collect())
+    median(
+        (0..runs)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
 }
 
 fn main() {
@@ -35,7 +39,8 @@ fn main() {
     });
     let mut stats_h = None;
     let hht = time(runs, || {
-        let r = SimulationRun::new(train.clone(), sim_config(&train), &mut NullObserver).unwrap_or_else(|e| panic!("{e}"));
+        let r = SimulationRun::new(train.clone(), sim_config(&train), &mut NullObserver)
+            .unwrap_or_else(|e| panic!("{e}"));
         stats_h = Some(r.outcome.stats);
     });
     let mut cfg = sim_config(&train);

@@ -3,10 +3,11 @@
 
 use crate::analysis::{AnalysisError, LoadSharing};
 use crate::assembly::{assemble, AssemblyError, System};
-use crate::model::{GearTrain, ModelError, TrainSpec};
 use crate::model::IntegratorKind;
+use crate::model::{GearTrain, ModelError, TrainSpec};
 use crate::solve::{
-    simulate, IntegrationError, Method, Observer, PeriodicSolution, RunOutcome, SimConfig, SolveError, Trajectory,
+    simulate, IntegrationError, Method, Observer, PeriodicSolution, RunOutcome, SimConfig, SolveError,
+    Trajectory,
 };
 
 /// Any error of the pipeline.
@@ -92,7 +93,13 @@ pub fn sim_config(train: &GearTrain) -> SimConfig {
             Method::DormandPrince { rtol: s.rtol, atol: s.atol, fixed_step_s: None, max_step_s: None }
         }
     };
-    SimConfig { method, t_end_s: s.window_s.1, output_dt_s: s.output_dt_s, initial: s.initial, min_step_s: 1e-12 }
+    SimConfig {
+        method,
+        t_end_s: s.window_s.1,
+        output_dt_s: s.output_dt_s,
+        initial: s.initial,
+        min_step_s: 1e-12,
+    }
 }
 
 /// One time-integration run and its load sharing over the window.
@@ -128,6 +135,7 @@ impl SimulationRun {
 /// Load sharing of the samples with t < t₁ (the window's end point is excluded so that means over
 /// whole periods of uniform samples are exact).
 fn window_sharing(system: &System, trajectory: &Trajectory, t1: f64) -> Result<LoadSharing, AnalysisError> {
-    let end = trajectory.times_s.iter().position(|&t| t >= t1 * (1.0 - 1e-12)).unwrap_or(trajectory.times_s.len());
+    let end =
+        trajectory.times_s.iter().position(|&t| t >= t1 * (1.0 - 1e-12)).unwrap_or(trajectory.times_s.len());
     LoadSharing::from_samples(system, &trajectory.times_s[..end], &trajectory.mesh_forces_n[..end])
 }

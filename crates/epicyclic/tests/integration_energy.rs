@@ -14,7 +14,12 @@ fn undamped(errors: bool) -> TrainSpec {
     }
     spec.stage1.mesh_damping_ns_per_m = 0.0;
     spec.stage2.mesh_damping_ns_per_m = 0.0;
-    for s in [&mut spec.supports.ring, &mut spec.supports.sun, &mut spec.supports.small_star, &mut spec.supports.large_star] {
+    for s in [
+        &mut spec.supports.ring,
+        &mut spec.supports.sun,
+        &mut spec.supports.small_star,
+        &mut spec.supports.large_star,
+    ] {
         s.damping_ratio = 0.0;
     }
     spec.coupling.damping_ratio = 0.0;
@@ -54,7 +59,8 @@ impl Observer for Energy<'_> {
 
 fn run(spec: &TrainSpec, t_end: f64) -> (f64, Energy<'static>) {
     let train = spec.validate().expect("valid");
-    let system: &'static System = Box::leak(Box::new(epicyclic::assembly::assemble(&train).expect("assembles")));
+    let system: &'static System =
+        Box::leak(Box::new(epicyclic::assembly::assemble(&train).expect("assembles")));
     let config = SimConfig {
         method: Method::Hht { dt_s: 1e-5, alpha: 0.0 },
         t_end_s: t_end,
@@ -63,7 +69,14 @@ fn run(spec: &TrainSpec, t_end: f64) -> (f64, Energy<'static>) {
         min_step_s: 1e-12,
     };
     let n = system.dof_count();
-    let mut obs = Energy { system, f0: system.load_vector(), energy: vec![], times: vec![], power: vec![], kq: vec![0.0; n] };
+    let mut obs = Energy {
+        system,
+        f0: system.load_vector(),
+        energy: vec![],
+        times: vec![],
+        power: vec![],
+        kq: vec![0.0; n],
+    };
     simulate(system, &config, &mut obs).expect("runs");
     // the static energy scale ½ F0ᵀ q_static (≈ 85 J per MODEL.md)
     let q_static = epicyclic::solve::StaticSolution::solve(system).expect("static").displacements;
@@ -102,8 +115,8 @@ fn undamped_energy_change_equals_the_work_of_the_error_excitation() {
     }
     let scale = work.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
     assert!(scale > 1e-3, "the errors do work: {scale} J");
-    for i in 0..e.times.len() {
-        let de = e.energy[i] - e.energy[0];
-        assert!((de - work[i]).abs() <= 1e-6 * scale, "t = {}: ΔE = {de}, work = {}", e.times[i], work[i]);
+    for ((t, energy), w) in e.times.iter().zip(&e.energy).zip(&work) {
+        let de = energy - e.energy[0];
+        assert!((de - w).abs() <= 1e-6 * scale, "t = {t}: ΔE = {de}, work = {w}");
     }
 }

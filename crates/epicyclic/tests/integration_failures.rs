@@ -3,10 +3,18 @@
 
 use epicyclic::assembly::assemble;
 use epicyclic::model::{preset, InitialState};
-use epicyclic::solve::{simulate, Flow, IntegrationError, Method, NullObserver, Observer, Sample, SimConfig, StopReason};
+use epicyclic::solve::{
+    simulate, Flow, IntegrationError, Method, NullObserver, Observer, Sample, SimConfig, StopReason,
+};
 
 fn config(method: Method, t_end: f64) -> SimConfig {
-    SimConfig { method, t_end_s: t_end, output_dt_s: 1e-4, initial: InitialState::FrozenStatic, min_step_s: 1e-12 }
+    SimConfig {
+        method,
+        t_end_s: t_end,
+        output_dt_s: 1e-4,
+        initial: InitialState::FrozenStatic,
+        min_step_s: 1e-12,
+    }
 }
 
 /// Records whether any sample ever carried a non-finite value.
@@ -46,7 +54,8 @@ fn explicit_method_far_above_its_stability_limit_stops_with_a_named_dof() {
 // that is a property of the scheme, not a silent failure.)
 #[test]
 fn negative_mass_forced_past_validation_is_reported_not_emitted_as_nan() {
-    let mut system = assemble(&preset("paper").and_then(|s| s.validate()).expect("valid")).expect("assembles");
+    let mut system =
+        assemble(&preset("paper").and_then(|s| s.validate()).expect("valid")).expect("assembles");
     system.mass[5] = -system.mass[5];
     let mut watch = NanWatch(false);
     let method = Method::DormandPrince { rtol: 1e-3, atol: 1e-6, fixed_step_s: None, max_step_s: None };

@@ -64,7 +64,8 @@ fn contact_line_stiffness_ranges_match_the_printed_bounds() {
             .flat_map(|&t| [t, (t - 1e-12).max(0.0), (t + 1e-12).min(1.0 - 1e-15)])
             .map(|t| contact_line_length_m(t, eps, p, 0.08, beta) / mean)
             .collect();
-        let (min, max) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let (min, max) =
+            vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
         assert!((min - lo).abs() < 5e-6 && (max - hi).abs() < 5e-6, "stage {k}: [{min}, {max}]");
     }
 }
@@ -89,8 +90,14 @@ fn rectangular_wave_alternates_between_the_printed_levels_and_averages_to_one() 
             base_helix_rad: beta,
         };
         let (top, bottom) = (v.factor(0.0), v.factor(0.99));
-        assert!((top - 2.0 / eps).abs() < 1e-15 && (bottom - 1.0 / eps).abs() < 1e-15, "stage {k}: {top}, {bottom}");
-        assert!((top - hi).abs() < 1e-4 && (bottom - lo).abs() < 1e-4, "stage {k}: {top}, {bottom} (ε = {eps})");
+        assert!(
+            (top - 2.0 / eps).abs() < 1e-15 && (bottom - 1.0 / eps).abs() < 1e-15,
+            "stage {k}: {top}, {bottom}"
+        );
+        assert!(
+            (top - hi).abs() < 1e-4 && (bottom - lo).abs() < 1e-4,
+            "stage {k}: {top}, {bottom} (ε = {eps})"
+        );
         // mean: n₊ (ε − n₋) + n₋ (1 − ε + n₋), divided by ε, is 1 exactly
         let frac = eps - eps.floor();
         let mean = v.factor(0.0) * frac + v.factor(0.999_999) * (1.0 - frac);
@@ -214,7 +221,7 @@ fn backlash_shows_coast_side_contact_and_free_flight() {
     let bl = forces(&low_torque_with(MeshLawSpec::Backlash { backlash_um: 2.0 }));
     let all: Vec<f64> = bl.mesh_forces_n.iter().flatten().copied().collect();
     assert!(all.iter().any(|&f| f < -1.0), "no coast-side contact");
-    assert!(all.iter().any(|&f| f == 0.0), "no free flight in the backlash");
+    assert!(all.contains(&0.0), "no free flight in the backlash");
     assert!(all.iter().any(|&f| f > 1.0), "no drive-side contact");
 }
 
@@ -241,8 +248,13 @@ fn adams_verification_forces_rise_from_zero_follow_the_ramp_and_settle() {
         assert!(at(0.0) < 0.02 * nominal, "mesh {m}: F(0) = {}", at(0.0));
         assert!(at(0.005) > 0.1 * nominal && at(0.005) < 0.9 * nominal, "mesh {m}: F(5 ms) = {}", at(0.005));
         assert!((at(0.015) / nominal - 1.0).abs() < 0.1, "mesh {m}: F(15 ms) = {}", at(0.015));
-        let window: Vec<f64> =
-            all.times_s.iter().zip(&all.mesh_forces_n).filter(|(t, _)| **t >= 0.1).map(|(_, f)| f[m]).collect();
+        let window: Vec<f64> = all
+            .times_s
+            .iter()
+            .zip(&all.mesh_forces_n)
+            .filter(|(t, _)| **t >= 0.1)
+            .map(|(_, f)| f[m])
+            .collect();
         let mean = window.iter().sum::<f64>() / window.len() as f64;
         assert!(window.iter().all(|f| (f / mean - 1.0).abs() < 0.1), "mesh {m} does not settle");
     }
@@ -250,8 +262,15 @@ fn adams_verification_forces_rise_from_zero_follow_the_ramp_and_settle() {
     // 0.5 % (the torque balance holds up to the small inertia terms of the eccentric motion)
     for stage in &run.system.stages {
         let rows = all.times_s.iter().zip(&all.mesh_forces_n).filter(|(t, _)| **t >= 0.1);
-        let (sum, count) = rows.fold((0.0, 0usize), |(s, c), (_, f)| (s + stage.meshes.iter().map(|&m| f[m]).sum::<f64>(), c + 1));
+        let (sum, count) = rows.fold((0.0, 0usize), |(s, c), (_, f)| {
+            (s + stage.meshes.iter().map(|&m| f[m]).sum::<f64>(), c + 1)
+        });
         let mean = sum / (count * stage.meshes.len()) as f64;
-        assert!((mean / stage.nominal_force_n - 1.0).abs() < 5e-3, "{}: {mean} vs {}", stage.name, stage.nominal_force_n);
+        assert!(
+            (mean / stage.nominal_force_n - 1.0).abs() < 5e-3,
+            "{}: {mean} vs {}",
+            stage.name,
+            stage.nominal_force_n
+        );
     }
 }

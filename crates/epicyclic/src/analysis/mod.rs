@@ -142,7 +142,7 @@ fn stage_sharing(
             f[j] = row[m];
         }
         let total: f64 = f.iter().sum();
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return Err(AnalysisError::UndefinedLsc { stage: stage.name.clone(), t_s: t, total_n: total });
         }
         for i in 0..n {

@@ -117,7 +117,7 @@ fn flank_mesh(
         MeshKind::Internal => (rb_o - rb_i) / centre_distance_m,
         MeshKind::External => (rb_o + rb_i) / centre_distance_m,
     };
-    if !(cos_w.abs() <= 1.0) {
+    if cos_w.is_nan() || cos_w.abs() > 1.0 {
         return None;
     }
     let alpha_w = cos_w.acos();

@@ -53,7 +53,8 @@ impl StiffnessVariation {
 
     /// Mesh cycle variable τ ∈ [0, 1) for the central gear at nominal angle `theta_rad`.
     pub fn tau(&self, theta_rad: f64) -> f64 {
-        let x = self.teeth_factor * (theta_rad - self.star_angle_rad) / std::f64::consts::TAU + self.phase_offset;
+        let x =
+            self.teeth_factor * (theta_rad - self.star_angle_rad) / std::f64::consts::TAU + self.phase_offset;
         let f = x - x.floor();
         if f >= 1.0 {
             0.0

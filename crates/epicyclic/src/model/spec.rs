@@ -421,7 +421,7 @@ impl<T: From<f64>> BodyErrorSpec<T> {
 }
 
 /// Errors of all bodies.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ErrorsSpec {
     /// Ring.
@@ -442,17 +442,6 @@ impl ErrorsSpec {
             sun: BodyErrorSpec::zero(),
             small_star: BodyErrorSpec::zero(),
             large_star: BodyErrorSpec::zero(),
-        }
-    }
-}
-
-impl Default for ErrorsSpec {
-    fn default() -> Self {
-        Self {
-            ring: BodyErrorSpec::default(),
-            sun: BodyErrorSpec::default(),
-            small_star: BodyErrorSpec::default(),
-            large_star: BodyErrorSpec::default(),
         }
     }
 }

@@ -183,7 +183,9 @@ impl GearTrain {
     /// True when the model is linear with constant stiffness at constant speed and load, so the
     /// exact periodic solution applies.
     pub fn is_linear_time_invariant(&self) -> bool {
-        self.stages.iter().all(|s| s.law.is_linear() && s.stiffness_model == crate::mesh::StiffnessModel::Constant)
+        self.stages
+            .iter()
+            .all(|s| s.law.is_linear() && s.stiffness_model == crate::mesh::StiffnessModel::Constant)
             && self.speed_ramp_s.is_none()
             && self.torque_ramp_s.is_none()
     }

@@ -283,7 +283,7 @@ impl TrainSpec {
                 return Err(invalid(&p, v, "tangency-point interference: a tip reaches past the base-circle tangency point of its mate"));
             }
             let eps = mesh.flank(flank).transverse_contact_ratio;
-            if !(eps >= 1.0) {
+            if eps.is_nan() || eps < 1.0 {
                 let (p, v) = value(flank);
                 return Err(invalid(
                     &p,
@@ -463,12 +463,19 @@ fn mesh_law(stage: &str, law: &MeshLawSpec) -> Result<crate::mesh::MeshLaw, Mode
         MeshLawSpec::Backlash { backlash_um } => {
             MeshLaw::Backlash { backlash_m: non_negative(&p("backlash_um"), backlash_um, "µm")? * UM }
         }
-        MeshLawSpec::Impact { stiffness, exponent, max_damping_ns_per_m, full_damping_depth_mm } => MeshLaw::Impact {
-            stiffness: positive(&p("stiffness"), stiffness, "N/m^e")?,
-            exponent: in_open_range(&p("exponent"), exponent, "", 0.999_999, 10.0)?,
-            max_damping_ns_per_m: non_negative(&p("max_damping_ns_per_m"), max_damping_ns_per_m, "N·s/m")?,
-            full_damping_depth_m: positive(&p("full_damping_depth_mm"), full_damping_depth_mm, "mm")? * MM,
-        },
+        MeshLawSpec::Impact { stiffness, exponent, max_damping_ns_per_m, full_damping_depth_mm } => {
+            MeshLaw::Impact {
+                stiffness: positive(&p("stiffness"), stiffness, "N/m^e")?,
+                exponent: in_open_range(&p("exponent"), exponent, "", 0.999_999, 10.0)?,
+                max_damping_ns_per_m: non_negative(
+                    &p("max_damping_ns_per_m"),
+                    max_damping_ns_per_m,
+                    "N·s/m",
+                )?,
+                full_damping_depth_m: positive(&p("full_damping_depth_mm"), full_damping_depth_mm, "mm")?
+                    * MM,
+            }
+        }
     })
 }
 
@@ -489,7 +496,11 @@ impl TrainSpec {
             Some(t1) => {
                 let t1 = positive("simulation.window_end_s", t1, "s")?;
                 if t1 <= t0 {
-                    return Err(invalid("simulation.window_end_s", format!("{t1} s"), format!("must exceed simulation.window_start_s = {t0} s")));
+                    return Err(invalid(
+                        "simulation.window_end_s",
+                        format!("{t1} s"),
+                        format!("must exceed simulation.window_start_s = {t0} s"),
+                    ));
                 }
                 (t1, None)
             }
@@ -497,7 +508,10 @@ impl TrainSpec {
                 if s.window_periods == 0 {
                     return Err(invalid("simulation.window_periods", 0, "must be at least 1"));
                 }
-                (t0 + f64::from(s.window_periods) * self.common_period_s(speed_rad_per_s), Some(s.window_periods))
+                (
+                    t0 + f64::from(s.window_periods) * self.common_period_s(speed_rad_per_s),
+                    Some(s.window_periods),
+                )
             }
         };
         Ok(SimulationSettings {

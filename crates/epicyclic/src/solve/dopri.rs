@@ -129,7 +129,8 @@ impl<'a> DormandPrince<'a> {
         let mut f1 = vec![0.0; y.len()];
         self.rhs(self.t + h0, &y1, &mut f1, stats);
         let d2 = self.rms(f1.iter().zip(&f0).zip(&scale).map(|((a, b), s)| (a - b) / s)) / h0;
-        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        let h1 =
+            if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
         (100.0 * h0).min(h1)
     }
 
@@ -205,7 +206,8 @@ impl Stepper for DormandPrince<'_> {
             stats.accepted_steps += 1;
             return Ok(());
         }
-        let mut h = if self.initialised { self.h * self.next_factor } else { self.initial_step(t_limit, stats) };
+        let mut h =
+            if self.initialised { self.h * self.next_factor } else { self.initial_step(t_limit, stats) };
         self.initialised = true;
         loop {
             if let Some(hmax) = self.p.max_step_s {

@@ -153,7 +153,11 @@ impl<'a> Hht<'a> {
                 break Ok(());
             }
             if iterations >= NEWTON_MAX || !correction.is_finite() {
-                break Err(IntegrationError::NewtonDiverged { t_s: t1, iterations, correction_m: correction });
+                break Err(IntegrationError::NewtonDiverged {
+                    t_s: t1,
+                    iterations,
+                    correction_m: correction,
+                });
             }
         };
         if outcome.is_ok() {
@@ -189,16 +193,17 @@ impl<'a> Hht<'a> {
     /// r = M a + (1+α) f(q(a), v(a), t₁) − α fₙ − (1+α) F0(t₁) + α F0ₙ, with q, v from the corrector.
     fn residual(&mut self, a1: &[f64], h: f64, stats: &mut RunStats) {
         let (b2, g1) = (self.beta * h * h, self.gamma * h);
-        for i in 0..a1.len() {
-            self.q[i] = self.q_tilde[i] + b2 * a1[i];
-            self.v[i] = self.v_tilde[i] + g1 * a1[i];
+        for (i, &ai) in a1.iter().enumerate() {
+            self.q[i] = self.q_tilde[i] + b2 * ai;
+            self.v[i] = self.v_tilde[i] + g1 * ai;
         }
         self.ev.internal_force(&self.q, &self.v, &mut self.f1);
         stats.rhs_evaluations += 1;
         let al = self.alpha;
         let mass = &self.ev.system().mass;
-        for i in 0..a1.len() {
-            self.r[i] = mass[i] * a1[i] + (1.0 + al) * (self.f1[i] - self.load1[i]) - al * (self.f_n[i] - self.load_n[i]);
+        for (i, (r, &ai)) in self.r.iter_mut().zip(a1).enumerate() {
+            *r = mass[i] * ai + (1.0 + al) * (self.f1[i] - self.load1[i])
+                - al * (self.f_n[i] - self.load_n[i]);
         }
     }
 }
@@ -256,8 +261,12 @@ impl Stepper for Hht<'_> {
         let t0 = t1 - self.dt;
         let h = self.dt;
         let s = ((t - t0) / h).clamp(0.0, 1.0);
-        let (h00, h10, h01, h11) =
-            (2.0 * s.powi(3) - 3.0 * s * s + 1.0, s.powi(3) - 2.0 * s * s + s, -2.0 * s.powi(3) + 3.0 * s * s, s.powi(3) - s * s);
+        let (h00, h10, h01, h11) = (
+            2.0 * s.powi(3) - 3.0 * s * s + 1.0,
+            s.powi(3) - 2.0 * s * s + s,
+            -2.0 * s.powi(3) + 3.0 * s * s,
+            s.powi(3) - s * s,
+        );
         for i in 0..q.len() {
             q[i] = h00 * self.q_prev[i] + h10 * h * self.v_prev[i] + h01 * self.q[i] + h11 * h * self.v[i];
             v[i] = h00 * self.v_prev[i] + h10 * h * self.a_prev[i] + h01 * self.v[i] + h11 * h * self.a[i];

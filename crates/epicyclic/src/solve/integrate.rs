@@ -159,7 +159,8 @@ pub fn simulate(
             drive(&mut s, system, config, observer, &mut stats)
         }
         Method::DormandPrince { rtol, atol, fixed_step_s, max_step_s } => {
-            let params = super::dopri::Params { rtol, atol, fixed_step_s, max_step_s, min_step_s: config.min_step_s };
+            let params =
+                super::dopri::Params { rtol, atol, fixed_step_s, max_step_s, min_step_s: config.min_step_s };
             let mut s = DormandPrince::new(system, params, &q0, &v0, &mut stats);
             drive(&mut s, system, config, observer, &mut stats)
         }
@@ -270,7 +271,10 @@ pub(crate) fn check_finite(system: &System, t: f64, q: &[f64], v: &[f64]) -> Res
         return Err(IntegrationError::NonFinite { t_s: t, dof: system.dof_name(i) });
     }
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(IntegrationError::NonFinite { t_s: t, dof: format!("{} (velocity)", system.dof_name(i)) });
+        return Err(IntegrationError::NonFinite {
+            t_s: t,
+            dof: format!("{} (velocity)", system.dof_name(i)),
+        });
     }
     Ok(())
 }
@@ -337,7 +341,10 @@ fn newton_static(
         ev.add_mesh_tangent(1.0, 0.0, &mut kt);
         stats.factorizations += 1;
         if !lu.factor(&kt) {
-            return Err(IntegrationError::Singular { what: "tangent stiffness (meshes out of contact)".into(), t_s: 0.0 });
+            return Err(IntegrationError::Singular {
+                what: "tangent stiffness (meshes out of contact)".into(),
+                t_s: 0.0,
+            });
         }
         lu.solve_in_place(&mut r);
         let step = r.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
