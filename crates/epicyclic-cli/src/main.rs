@@ -3,6 +3,7 @@
 //! exit code 1 means a failure while running.
 
 mod export;
+mod history_plot;
 mod input;
 mod modes;
 mod output;

@@ -27,6 +27,9 @@ pub struct RunArgs {
     /// What to print on stdout.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// Also write time-history plots (PNG and SVG) into --out.
+    #[arg(long, requires = "out")]
+    pub plot: bool,
     /// Samples per period of the fastest excitation (≥ 4).
     #[arg(long, default_value_t = 200)]
     pub samples_per_fastest_period: usize,
@@ -49,6 +52,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ensure_dir(dir)?;
         write_time_series(&dir.join("timeseries.csv"), &run.system, &run.times_s, &run.mesh_forces_n)?;
         std::fs::write(dir.join("summary.json"), summary.to_json()?).context("writing summary.json")?;
+        if args.plot {
+            let label = format!("{} (exact periodic)", args.model.label());
+            crate::history_plot::write_time_histories(dir, &run.system, &label, &run.times_s, &run.mesh_forces_n)?;
+        }
     }
     match args.format {
         Format::Json => println!("{}", summary.to_json()?),

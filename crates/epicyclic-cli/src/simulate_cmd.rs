@@ -67,6 +67,9 @@ pub struct SimulateArgs {
     /// Directory for timeseries.csv (streamed) and summary.json.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write time-history plots (PNG and SVG) into --out.
+    #[arg(long, requires = "out")]
+    pub plot: bool,
     /// What to print on stdout.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -189,6 +192,11 @@ fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
     summary.solver = Some(run.outcome);
     if let Some(dir) = &args.out {
         std::fs::write(dir.join("summary.json"), summary.to_json()?).context("writing summary.json")?;
+        if args.plot {
+            let label = format!("{} ({})", args.model.label(), summary.method);
+            let traj = &run.trajectory;
+            crate::history_plot::write_time_histories(dir, &run.system, &label, &traj.times_s, &traj.mesh_forces_n)?;
+        }
     }
     match args.format {
         Format::Json => println!("{}", summary.to_json()?),

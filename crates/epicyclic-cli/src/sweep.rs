@@ -102,9 +102,9 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
-    /// Stop after K rows computed by this run (resume later with the same command).
-    #[arg(long, value_name = "K")]
-    pub max_runs: Option<usize>,
+    /// Stop after K (≥ 1) rows computed by this run (resume later with the same command).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_runs: Option<u64>,
     /// Progress bar on stderr.
     #[arg(long, value_enum, default_value_t = ProgressArg::Auto)]
     pub progress: ProgressArg,
@@ -144,7 +144,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             }
         }
         match args.max_runs {
-            Some(k) if computed >= k => ControlFlow::Break(()),
+            Some(k) if computed as u64 >= k => ControlFlow::Break(()),
             _ => ControlFlow::Continue(()),
         }
     });
@@ -155,7 +155,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     store.write_sorted_csv()?;
     let parquet_written = write_parquet(&store)?;
     let elapsed = started.elapsed();
-    let summary = Summary { args, sweep: &sweep, store: &store, computed, failed_now: report.failed, elapsed };
+    let summary =
+        Summary { args, sweep: &sweep, store: &store, computed, failed_now: report.failed, elapsed };
     summary.print(&mut std::io::stdout().lock(), parquet_written)?;
     Ok(())
 }
@@ -171,10 +172,10 @@ fn build_sweep(args: &SweepArgs) -> Result<Sweep> {
     let axes = args
         .params
         .iter()
-        .map(|p| Axis::parse(p).map_err(|e| input_error(format!("--param: {e}"))))
+        .map(|p| Axis::parse(p).map_err(|e| input_error(e.to_string())))
         .collect::<Result<Vec<_>>>()?;
-    let grid = Grid::new(axes).map_err(|e| input_error(format!("--param: {e}")))?;
-    let sweep = Sweep::new(base, grid).map_err(|e| input_error(format!("--param: {e}")))?;
+    let grid = Grid::new(axes).map_err(|e| input_error(e.to_string()))?;
+    let sweep = Sweep::new(base, grid).map_err(|e| input_error(e.to_string()))?;
     Ok(match args.method {
         Some(m) => sweep.with_method(m.into()),
         None => sweep,
@@ -202,11 +203,14 @@ fn progress_bar(mode: ProgressArg, len: usize, done: usize) -> ProgressBar {
         ProgressArg::Never => ProgressDrawTarget::hidden(),
     };
     let bar = ProgressBar::with_draw_target(Some(len as u64), target);
-    if let Ok(style) = ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} points, {elapsed} elapsed, eta {eta}")
+    if let Ok(style) =
+        ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} points, {elapsed} elapsed, eta {eta}")
     {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_position(done as u64);
+    // the rate and eta count only the points computed by this run
+    bar.reset_eta();
     bar
 }
 
@@ -244,6 +248,15 @@ impl TermLike for RawStderr {
     }
 }
 
+/// `n thing` or `n things`.
+fn plural(n: usize, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
+    }
+}
+
 fn escape(n: usize, code: char) -> std::io::Result<()> {
     if n > 0 {
         write!(std::io::stderr(), "\x1b[{n}{code}")?;
@@ -267,10 +280,10 @@ impl Summary<'_> {
         let paths: Vec<&str> = sweep.grid().axes().iter().map(|a| a.path.as_str()).collect();
         writeln!(
             out,
-            "epicyclic sweep — {} — model `{}`, {} points ({})",
+            "epicyclic sweep — {} — model `{}`, {} ({})",
             sweep.method().description(),
             self.args.model.label(),
-            sweep.len(),
+            plural(sweep.len(), "point"),
             paths.join(" × ")
         )?;
         let failed = self.failed_rows().count();
@@ -318,13 +331,22 @@ impl Summary<'_> {
 
     fn failed_rows(&self) -> impl Iterator<Item = (&usize, &Vec<String>)> {
         let status = 1 + self.sweep.grid().axes().len() + 1;
-        self.store.rows().iter().filter(move |(_, c)| c.get(status).map(String::as_str) == Some(STATUS_FAILED))
+        self.store
+            .rows()
+            .iter()
+            .filter(move |(_, c)| c.get(status).map(String::as_str) == Some(STATUS_FAILED))
     }
 
     /// Parameter values against the stage LSCs, one line per finished point.
     fn print_table(&self, out: &mut impl Write, paths: &[&str]) -> Result<()> {
         let axes = paths.len();
-        let clip = |s: &str| if s.chars().count() > 32 { format!("{}…", s.chars().take(31).collect::<String>()) } else { s.to_string() };
+        let clip = |s: &str| {
+            if s.chars().count() > 32 {
+                format!("{}…", s.chars().take(31).collect::<String>())
+            } else {
+                s.to_string()
+            }
+        };
         let widths: Vec<usize> = (0..axes)
             .map(|k| {
                 let values = self.store.rows().values().map(|c| clip(&c[k + 1]).chars().count());

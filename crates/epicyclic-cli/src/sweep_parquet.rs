@@ -32,7 +32,9 @@ fn schema(columns: &[Column]) -> Result<Type> {
                 ColumnKind::Index => (PhysicalType::INT64, None, Repetition::REQUIRED),
                 ColumnKind::Integer => (PhysicalType::INT64, None, Repetition::OPTIONAL),
                 ColumnKind::Float => (PhysicalType::DOUBLE, None, Repetition::OPTIONAL),
-                ColumnKind::Text => (PhysicalType::BYTE_ARRAY, Some(LogicalType::String), Repetition::OPTIONAL),
+                ColumnKind::Text => {
+                    (PhysicalType::BYTE_ARRAY, Some(LogicalType::String), Repetition::OPTIONAL)
+                }
             };
             Type::primitive_type_builder(&c.name, physical)
                 .with_repetition(repetition)

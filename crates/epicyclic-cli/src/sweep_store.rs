@@ -86,7 +86,10 @@ impl Definition {
     fn difference(&self, recorded: &Definition) -> Option<String> {
         let mut what = Vec::new();
         if self.format != recorded.format {
-            what.push(format!("directory format `{}` (this version writes `{}`)", recorded.format, self.format));
+            what.push(format!(
+                "directory format `{}` (this version writes `{}`)",
+                recorded.format, self.format
+            ));
         }
         let paths = |d: &Definition| d.params.iter().map(|p| p.path.clone()).collect::<Vec<_>>();
         if paths(self) != paths(recorded) {
@@ -128,11 +131,13 @@ impl Definition {
 /// The open output directory: the journal and every row finished so far.
 pub struct Store {
     dir: PathBuf,
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
     columns: Vec<Column>,
     header: Vec<String>,
     journal: Option<File>,
     rows: BTreeMap<usize, Vec<String>>,
     /// The definition text as recorded on disk.
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
     definition_json: String,
     /// Rows found in the journal when it was opened.
     pub resumed: usize,
@@ -143,14 +148,18 @@ impl Store {
     /// header; the same sweep again resumes from the journal; a different sweep is refused (input
     /// error, exit code 2).
     pub fn open(dir: &Path, definition: &Definition, sweep: &Sweep, layout: &RowLayout) -> Result<Self> {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating output directory {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("creating output directory {}", dir.display()))?;
         let def_path = dir.join(DEFINITION_FILE);
         let csv_path = dir.join(CSV_FILE);
         let definition_json = if def_path.exists() {
             let text = std::fs::read_to_string(&def_path)
                 .with_context(|| format!("reading {}", def_path.display()))?;
             let recorded: Definition = serde_json::from_str(&text).map_err(|e| {
-                input_error(format!("{} is not a sweep definition this version can read: {e}", def_path.display()))
+                input_error(format!(
+                    "{} is not a sweep definition this version can read: {e}",
+                    def_path.display()
+                ))
             })?;
             if let Some(diff) = definition.difference(&recorded) {
                 return Err(input_error(format!(
@@ -167,14 +176,22 @@ impl Store {
                     def_path.display()
                 )));
             }
-            let text = serde_json::to_string_pretty(definition).context("serialising the sweep definition")? + "\n";
+            let text =
+                serde_json::to_string_pretty(definition).context("serialising the sweep definition")? + "\n";
             write_atomically(&def_path, text.as_bytes())?;
             text
         };
         let columns = layout.columns();
         let header = layout.header();
-        let mut store =
-            Self { dir: dir.to_path_buf(), columns, header, journal: None, rows: BTreeMap::new(), definition_json, resumed: 0 };
+        let mut store = Self {
+            dir: dir.to_path_buf(),
+            columns,
+            header,
+            journal: None,
+            rows: BTreeMap::new(),
+            definition_json,
+            resumed: 0,
+        };
         store.open_journal(&csv_path, sweep)?;
         Ok(store)
     }
@@ -276,11 +293,13 @@ impl Store {
     }
 
     /// The columns.
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
     pub fn columns(&self) -> &[Column] {
         &self.columns
     }
 
     /// The definition as recorded in `sweep.json`.
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
     pub fn definition_json(&self) -> &str {
         &self.definition_json
     }

@@ -81,9 +81,8 @@ impl Sweep {
         let mut variants = vec![base.clone()];
         for a in grid.axes() {
             for v in &a.values {
-                let spec = base
-                    .with_override(&a.path, v)
-                    .map_err(|source| StudyError::Override { path: a.path.clone(), source })?;
+                let spec =
+                    base.with_override(&a.path, v).map_err(|source| integer_hint(&base, a, v, source))?;
                 variants.push(spec);
             }
         }
@@ -169,6 +168,30 @@ impl Sweep {
             None => valid(i64::from(self.base.stars)).unwrap_or(0),
         }
     }
+}
+
+/// The error of a failed override; when a range gave a float to a field that takes integers,
+/// says so.
+fn integer_hint(base: &TrainSpec, axis: &Axis, value: &str, source: crate::model::ModelError) -> StudyError {
+    let integral = value.parse::<f64>().ok().filter(|v| v.fract() == 0.0 && v.abs() < 1e15);
+    let takes_integer =
+        integral.is_some_and(|v| base.with_override(&axis.path, &format!("{}", v as i64)).is_ok());
+    if matches!(axis.source, super::AxisSource::Linspace { .. }) && takes_integer {
+        let path = &axis.path;
+        let as_integers: Vec<String> = axis
+            .values
+            .iter()
+            .map(|v| v.parse::<f64>().map_or_else(|_| v.clone(), |x| format!("{x}")))
+            .collect();
+        return StudyError::BadAxis {
+            text: path.clone(),
+            reason: format!(
+                "START:STOP:COUNT gives floats but `{path}` takes integers; give a list: {path}={}",
+                as_integers.join(",")
+            ),
+        };
+    }
+    StudyError::Override { path: axis.path.clone(), source }
 }
 
 /// `exact` when every variant that validates is linear time-invariant, else `hht`.

@@ -1,0 +1,307 @@
+//! End-to-end tests of `epicyclic sweep`: resuming after `--max-runs` and after a real kill,
+//! 1 thread against 2, bad input, a directory of another sweep, failed points, Parquet, and the
+//! MODEL.md O21 pressure-angle study.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn epicyclic(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_epicyclic")).args(args).output().expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("epicyclic-sweep-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+/// Runs a sweep of `params` into `out` with extra arguments; asserts success.
+fn sweep(params: &[&str], out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["sweep"];
+    for p in params {
+        args.extend(["--param", p]);
+    }
+    let out_text = out.to_str().expect("utf-8 path");
+    args.extend(["--out", out_text]);
+    args.extend(extra);
+    let o = epicyclic(&args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    o
+}
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Data lines (not the header) of a CSV file.
+fn data_lines(path: &Path) -> usize {
+    std::fs::read_to_string(path).map_or(0, |t| t.lines().count().saturating_sub(1))
+}
+
+/// The `K computed now` count of the summary.
+fn computed_now(o: &Output) -> usize {
+    let text = stdout(o);
+    let line = text.lines().find(|l| l.contains("computed now")).unwrap_or_else(|| panic!("{text}"));
+    let before = line.split(" computed now").next().unwrap_or_default();
+    before.rsplit(' ').next().and_then(|n| n.parse().ok()).unwrap_or_else(|| panic!("{line}"))
+}
+
+/// Asserts that the output files of two sweep directories are byte for byte the same.
+fn assert_same_files(a: &Path, b: &Path) {
+    assert!(read(&a.join("sweep.csv")) == read(&b.join("sweep.csv")), "sweep.csv differs");
+    if cfg!(feature = "parquet") {
+        assert!(read(&a.join("sweep.parquet")) == read(&b.join("sweep.parquet")), "sweep.parquet differs");
+    }
+}
+
+/// 4 × 3 points with errors that make the stars differ.
+const SMALL: [&str; 2] =
+    ["stage1.drive_pressure_angle_deg=20:32:4", "errors.small_star.eccentricity_um=[6,0,0],[12,3,0],[0,6,6]"];
+
+#[test]
+fn sweep_stopped_by_max_runs_then_resumed_gives_the_rows_of_an_uninterrupted_run() {
+    let dir = scratch("max-runs");
+    let (reference, staged) = (dir.join("reference"), dir.join("staged"));
+    sweep(&SMALL, &reference, &[]);
+    let first = sweep(&SMALL, &staged, &["--max-runs", "5"]);
+    assert_eq!(computed_now(&first), 5);
+    assert_eq!(data_lines(&staged.join("sweep.csv")), 5);
+    assert!(stdout(&first).contains("run the same command again to resume"), "{}", stdout(&first));
+    let second = sweep(&SMALL, &staged, &["--max-runs", "4"]);
+    assert_eq!(computed_now(&second), 4);
+    assert!(stdout(&second).contains("5 from an earlier run"), "{}", stdout(&second));
+    let last = sweep(&SMALL, &staged, &[]);
+    // nothing is computed twice: 5 + 4 + 3 = 12 points
+    assert_eq!(computed_now(&last), 3);
+    assert_same_files(&reference, &staged);
+    // a finished sweep run again computes nothing and changes nothing
+    let again = sweep(&SMALL, &staged, &[]);
+    assert_eq!(computed_now(&again), 0);
+    assert_same_files(&reference, &staged);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sweep_killed_part_way_then_resumed_gives_the_rows_of_an_uninterrupted_run() {
+    // enough points that the kill lands part-way also in an optimised build
+    let count = if cfg!(debug_assertions) { "15" } else { "150" };
+    let angle = format!("stage1.drive_pressure_angle_deg=20:34:{count}");
+    let params = [angle.as_str(), "errors.small_star.eccentricity_um=[6,0,0],[12,3,0],[0,6,6],[3,3,9]"];
+    let total: usize = count.parse::<usize>().expect("count") * 4;
+    let dir = scratch("kill");
+    let (reference, killed) = (dir.join("reference"), dir.join("killed"));
+    sweep(&params, &reference, &[]);
+
+    let mut args = vec!["sweep", "--threads", "1", "--out", killed.to_str().expect("utf-8")];
+    for p in &params {
+        args.extend(["--param", p]);
+    }
+    let mut child = Command::new(env!("CARGO_BIN_EXE_epicyclic"))
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let journal = killed.join("sweep.csv");
+    let start = Instant::now();
+    while data_lines(&journal) < 3 {
+        assert!(child.try_wait().expect("wait").is_none(), "the sweep finished before it could be killed");
+        assert!(start.elapsed() < Duration::from_secs(120), "no rows after 120 s");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().expect("kill");
+    child.wait().expect("reap");
+    let kept = data_lines(&journal);
+    assert!(kept >= 3 && kept < total, "{kept} of {total} rows at the kill");
+
+    // a kill in the middle of a write leaves a partial last line: it must be tolerated
+    let mut text = read(&journal);
+    text.extend_from_slice(b"41,24.0,\"[6,0");
+    std::fs::write(&journal, text).expect("append a partial line");
+
+    let resumed = sweep(&params, &killed, &[]);
+    assert!(stdout(&resumed).contains(&format!("{kept} from an earlier run")), "{}", stdout(&resumed));
+    assert_eq!(computed_now(&resumed), total - kept);
+    assert_same_files(&reference, &killed);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn one_thread_and_two_threads_give_byte_identical_files() {
+    let dir = scratch("threads");
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    sweep(&SMALL, &one, &["--threads", "1"]);
+    sweep(&SMALL, &two, &["--threads", "2"]);
+    assert_same_files(&one, &two);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn assert_bad_input(args: &[&str], needle: &str) {
+    let o = epicyclic(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+}
+
+#[test]
+fn unknown_param_path_exits_with_code_2_naming_the_path() {
+    let dir = scratch("bad-path");
+    let out = dir.join("out");
+    let out = out.to_str().expect("utf-8");
+    assert_bad_input(
+        &["sweep", "--param", "stage1.pressure_angle=20,30", "--out", out],
+        "stage1.pressure_angle",
+    );
+    assert_bad_input(&["sweep", "--param", "stage9.drive_pressure_angle_deg=20,30", "--out", out], "stage9");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn malformed_param_exits_with_code_2_quoting_it() {
+    let dir = scratch("bad-syntax");
+    let out = dir.join("out");
+    let out = out.to_str().expect("utf-8");
+    for param in [
+        "stage1.drive_pressure_angle_deg=20:34",
+        "stage1.drive_pressure_angle_deg",
+        "errors.small_star.eccentricity_um=[6,0,0",
+    ] {
+        assert_bad_input(&["sweep", "--param", param, "--out", out], param);
+    }
+    // a range gives floats: an integer field says to use a list
+    assert_bad_input(&["sweep", "--param", "teeth.sun=40:44:3", "--out", out], "teeth.sun=40,42,44");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn resuming_a_directory_made_by_a_different_sweep_exits_with_code_2() {
+    let dir = scratch("different");
+    let out = dir.join("out");
+    sweep(&["stage1.drive_pressure_angle_deg=20,30"], &out, &[]);
+    let before = read(&out.join("sweep.csv"));
+    let out_text = out.to_str().expect("utf-8");
+    let param = ["sweep", "--param", "stage1.drive_pressure_angle_deg=20,30", "--out", out_text];
+    assert_bad_input(
+        &["sweep", "--param", "stage1.drive_pressure_angle_deg=20,34", "--out", out_text],
+        "different sweep",
+    );
+    assert_bad_input(&[&param[..], &["--set", "stars=4"]].concat(), "base model");
+    assert_bad_input(&[&param[..], &["--method", "hht"]].concat(), "method");
+    assert_bad_input(
+        &["sweep", "--param", "stage2.drive_pressure_angle_deg=20,30", "--out", out_text],
+        "parameters",
+    );
+    // the refused runs left the directory alone
+    assert!(read(&out.join("sweep.csv")) == before);
+    // a directory with a CSV but no definition is not a sweep directory
+    let foreign = dir.join("foreign");
+    std::fs::create_dir_all(&foreign).expect("dir");
+    std::fs::write(foreign.join("sweep.csv"), "a,b\n1,2\n").expect("write");
+    let foreign_text = foreign.to_str().expect("utf-8");
+    assert_bad_input(&["sweep", "--param", "stars=3", "--out", foreign_text], "sweep.json");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn failing_point_records_its_error_and_the_sweep_finishes() {
+    let dir = scratch("failing");
+    let out = dir.join("out");
+    let o = sweep(&["stage2.drive_pressure_angle_deg=20,50,30"], &out, &[]);
+    assert!(stdout(&o).contains("1 failed"), "{}", stdout(&o));
+    let text = String::from_utf8(read(&out.join("sweep.csv"))).expect("utf-8");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().expect("header").clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name}"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("record")).collect();
+    assert_eq!(rows.len(), 3);
+    let statuses: Vec<&str> = rows.iter().map(|r| &r[col("status")]).collect();
+    assert_eq!(statuses, vec!["ok", "failed", "ok"]);
+    assert!(rows[1][col("error")].contains("stage2.drive_pressure_angle_deg"), "{:?}", &rows[1]);
+    assert_eq!(&rows[1][col("stage1_lsc")], "");
+    assert!(rows[2][col("stage1_lsc")].parse::<f64>().is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn o21_pressure_angle_sweep_gives_the_model_md_lsc_and_a_smooth_decrease() {
+    let dir = scratch("o21");
+    let out = dir.join("out");
+    let o = sweep(&["stage1.drive_pressure_angle_deg=20:34:8"], &out, &[]);
+    let text = String::from_utf8(read(&out.join("sweep.csv"))).expect("utf-8");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().expect("header").clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name}"));
+    let (angle, lsc1) = (col("stage1.drive_pressure_angle_deg"), col("stage1_lsc"));
+    let points: Vec<(f64, f64)> = reader
+        .records()
+        .map(|r| {
+            let r = r.expect("record");
+            (r[angle].parse().expect("angle"), r[lsc1].parse().expect("lsc"))
+        })
+        .collect();
+    assert_eq!(
+        points.iter().map(|p| p.0).collect::<Vec<_>>(),
+        vec![20.0, 22.0, 24.0, 26.0, 28.0, 30.0, 32.0, 34.0]
+    );
+    // MODEL.md §11 O21 (SunAnchored), printed to 4 decimals
+    for (deg, printed) in [(20.0, "1.3077"), (26.0, "1.2724"), (30.0, "1.2649"), (34.0, "1.2586")] {
+        let lsc = points.iter().find(|p| p.0 == deg).map(|p| p.1).expect("point");
+        assert_eq!(format!("{lsc:.4}"), printed, "{deg}°");
+    }
+    // smooth monotonic decrease: every 2° step lowers the LSC, by less than 0.02
+    assert!(points.windows(2).all(|w| w[1].1 < w[0].1 && w[0].1 - w[1].1 < 0.02), "{points:?}");
+    // the summary table shows the same numbers
+    assert!(stdout(&o).contains("1.307679"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("sweep.csv"), "{}", stdout(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[cfg(feature = "parquet")]
+#[test]
+fn parquet_table_holds_exactly_the_csv_rows() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let dir = scratch("parquet");
+    let out = dir.join("out");
+    sweep(&["stage2.drive_pressure_angle_deg=20,50", "anchor=SunAnchored,PaperCompat"], &out, &[]);
+    let text = String::from_utf8(read(&out.join("sweep.csv"))).expect("utf-8");
+    let mut csv_reader = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = csv_reader.headers().expect("header").iter().map(str::to_string).collect();
+    let csv_rows: Vec<csv::StringRecord> = csv_reader.records().map(|r| r.expect("record")).collect();
+    let file = std::fs::File::open(out.join("sweep.parquet")).expect("parquet file");
+    let reader = SerializedFileReader::new(file).expect("parquet reader");
+    let metadata = reader.metadata().file_metadata();
+    assert_eq!(metadata.num_rows(), 4);
+    let kv = metadata.key_value_metadata().expect("key-value metadata");
+    assert!(kv.iter().any(|k| k.key == "epicyclic.sweep"));
+    let mut n = 0;
+    for (row, expected) in reader.get_row_iter(None).expect("rows").zip(&csv_rows) {
+        let row = row.expect("row");
+        let names: Vec<&String> = row.get_column_iter().map(|(name, _)| name).collect();
+        assert_eq!(names, header.iter().collect::<Vec<_>>());
+        for ((name, field), cell) in row.get_column_iter().zip(expected.iter()) {
+            let as_text = match field {
+                Field::Null => String::new(),
+                Field::Long(v) => v.to_string(),
+                Field::Double(v) => format!("{v:?}"),
+                Field::Str(s) => s.clone(),
+                other => panic!("{name}: unexpected {other:?}"),
+            };
+            assert_eq!(as_text, cell, "{name}");
+        }
+        n += 1;
+    }
+    assert_eq!(n, csv_rows.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}
