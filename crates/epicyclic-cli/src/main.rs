@@ -62,6 +62,13 @@ fn main() {
         Command::ExportSystem(args) => export::run(&args),
     };
     if let Err(err) = result {
+        // `epicyclic run | head` closes the pipe early: that is not an error of ours
+        let broken_pipe = err
+            .chain()
+            .any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe));
+        if broken_pipe {
+            std::process::exit(0);
+        }
         eprintln!("error: {err:#}");
         let code = if err.chain().any(|c| c.is::<input::InputError>()) { 2 } else { 1 };
         std::process::exit(code);

@@ -49,6 +49,12 @@ impl Matrix {
         self.data[i + j * self.rows] = v;
     }
 
+    /// Copies `other` into `self` without reallocating (same shape required).
+    pub fn copy_from(&mut self, other: &Matrix) {
+        debug_assert_eq!((self.rows, self.cols), (other.rows, other.cols));
+        self.data.copy_from_slice(&other.data);
+    }
+
     /// Column-major entries.
     pub fn as_slice(&self) -> &[f64] {
         &self.data

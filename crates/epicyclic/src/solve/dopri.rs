@@ -168,8 +168,7 @@ impl<'a> DormandPrince<'a> {
             let e: f64 = (0..7).map(|j| E[j] * self.k[j][i]).sum::<f64>() * h;
             e / self.scale(self.y[i], self.y_new[i])
         });
-        let sq: Vec<f64> = errs.collect();
-        self.rms(sq.into_iter())
+        self.rms(errs)
     }
 
     fn accept(&mut self, h: f64) {

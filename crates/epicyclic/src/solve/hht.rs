@@ -132,7 +132,7 @@ impl<'a> Hht<'a> {
             iterations += 1;
             stats.newton_iterations += 1;
             if !self.linear {
-                self.jac.clone_from(&self.base);
+                self.jac.copy_from(&self.base);
                 self.add_scaled_mass_and_structure(h);
                 let (kc, cc) = ((1.0 + self.alpha) * beta * h * h, (1.0 + self.alpha) * gamma * h);
                 self.ev.add_mesh_tangent(kc, cc, &mut self.jac);
