@@ -7,6 +7,7 @@ mod history_plot;
 mod input;
 mod modes;
 mod output;
+mod paper;
 mod plot;
 mod run_cmd;
 mod simulate_cmd;
@@ -38,6 +39,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Verify the lumped model against the independent tooth-contact multibody model.
     Verify(verify::VerifyArgs),
+    /// Run every study of the paper and write data, plots and REPORT.md.
+    Paper(paper::PaperArgs),
     /// Natural frequencies, mode classes and the resonance map.
     Modes(modes::ModesArgs),
     /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
@@ -58,6 +61,7 @@ fn main() {
         Command::Simulate(args) => simulate_cmd::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Verify(args) => verify::run(&args),
+        Command::Paper(args) => paper::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::ExportSystem(args) => export::run(&args),
     };

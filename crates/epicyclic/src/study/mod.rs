@@ -30,6 +30,24 @@
 //! is computed from its own spec with sequential linear algebra; parallelism is only over points,
 //! so a row is bitwise the same whatever the number of threads and whatever order the points
 //! finish in.
+//!
+//! ```
+//! use epicyclic::study::{Axis, Grid, Sweep};
+//! use std::ops::ControlFlow;
+//!
+//! // MODEL.md §11 O21: the stage-1 drive pressure angle from 20° to 34° in 2° steps
+//! let axis = Axis::parse("stage1.drive_pressure_angle_deg=20:34:8").unwrap();
+//! let sweep = Sweep::new(epicyclic::model::preset("paper").unwrap(), Grid::new(vec![axis]).unwrap()).unwrap();
+//! let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+//! let mut rows = Vec::new();
+//! sweep.run(&pool, &Default::default(), |row| {
+//!     rows.push(row);
+//!     ControlFlow::Continue(())
+//! });
+//! rows.sort_by_key(|r| r.index);
+//! let lsc: Vec<f64> = rows.iter().map(|r| r.stage_lsc().unwrap()[0]).collect();
+//! assert!((lsc[0] - 1.3077).abs() < 5e-5 && (lsc[7] - 1.2586).abs() < 5e-5);
+//! ```
 
 mod axis;
 mod grid;
