@@ -12,6 +12,7 @@ mod plot;
 mod run_cmd;
 mod simulate_cmd;
 mod sweep;
+mod sweep_plot;
 mod verify;
 
 use clap::{Parser, Subcommand};

@@ -111,6 +111,26 @@ pub struct RefLine {
     pub label: String,
 }
 
+/// Colour of every series: the palette in order of the named series; an unnamed series (for
+/// example the markers drawn over a line) continues the colour of the series before it.
+fn series_colors(series: &[Series]) -> Vec<RGBColor> {
+    let mut next = 0;
+    let mut last = PALETTE[0];
+    series
+        .iter()
+        .map(|s| {
+            let auto = if s.name.is_empty() && next > 0 {
+                last
+            } else {
+                next += 1;
+                PALETTE[(next - 1) % PALETTE.len()]
+            };
+            last = s.color.map_or(auto, |(r, g, b)| RGBColor(r, g, b));
+            last
+        })
+        .collect()
+}
+
 /// A 2-D line chart.
 #[derive(Debug, Clone)]
 pub struct LineChart {
@@ -259,12 +279,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &LineChart) -> 
         .draw()
         .map_err(e)?;
     draw_reference_lines(&mut ctx, chart, (x0, x1), (y0, y1)).map_err(e)?;
-    let colors: Vec<RGBColor> = chart
-        .series
-        .iter()
-        .enumerate()
-        .map(|(i, s)| s.color.map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b)))
-        .collect();
+    let colors = series_colors(&chart.series);
     for (s, &rgb) in chart.series.iter().zip(&colors) {
         draw_series(&mut ctx, s, rgb).map_err(e)?;
     }

@@ -108,6 +108,12 @@ pub struct SweepArgs {
     /// Progress bar on stderr.
     #[arg(long, value_enum, default_value_t = ProgressArg::Auto)]
     pub progress: ProgressArg,
+    /// Also plot the stage LSC against the first parameter (DIR/sweep_lsc.png and .svg).
+    #[arg(long)]
+    pub plot: bool,
+    /// With --plot, also plot each star's largest LSC.
+    #[arg(long, requires = "plot")]
+    pub per_star: bool,
 }
 
 /// An input error (exit code 2).
@@ -158,6 +164,14 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let summary =
         Summary { args, sweep: &sweep, store: &store, computed, failed_now: report.failed, elapsed };
     summary.print(&mut std::io::stdout().lock(), parquet_written)?;
+    if args.plot {
+        let rows: Vec<&[String]> = store.rows().values().map(Vec::as_slice).collect();
+        let paths: Vec<String> = sweep.grid().axes().iter().map(|a| a.path.clone()).collect();
+        let files = crate::sweep_plot::write(&args.out, store.columns(), &rows, &paths, args.per_star)?;
+        if files.is_empty() {
+            eprintln!("note: the first parameter is not numeric; no plot written");
+        }
+    }
     Ok(())
 }
 

@@ -293,7 +293,6 @@ impl Store {
     }
 
     /// The columns.
-    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
     pub fn columns(&self) -> &[Column] {
         &self.columns
     }
