@@ -8,7 +8,7 @@ use crate::run_cmd::Format;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use epicyclic::model::InitialState;
-use epicyclic::solve::{Flow, Method, NullObserver, Observer, Sample};
+use epicyclic::solve::{Decimate, Flow, Method, NullObserver, Observer, Sample};
 use epicyclic::{sim_config, SimulationRun};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
@@ -64,6 +64,9 @@ pub struct SimulateArgs {
     /// Initial state.
     #[arg(long, value_enum)]
     pub initial: Option<InitialArg>,
+    /// Keep every K-th output sample in timeseries.csv (the load sharing still uses all).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub decimate: u32,
     /// Directory for timeseries.csv (streamed) and summary.json.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -112,7 +115,10 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     let system = epicyclic::assembly::assemble(&train).context("assembling the model")?;
     let mut writer = match &args.out {
-        Some(dir) => Some(TimeSeriesWriter::create(&dir.join("timeseries.csv"), &system)?),
+        Some(dir) => {
+            let w = TimeSeriesWriter::create(&dir.join("timeseries.csv"), &system)?;
+            Some(Decimate::new(w, args.decimate as usize))
+        }
         None => None,
     };
     let mut progress = Progress::new(config.t_end_s);
@@ -125,7 +131,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     };
     progress.bar.finish_and_clear();
     if let Some(w) = writer {
-        w.finish()?;
+        w.inner.finish()?;
     }
     let run = result.context("time integration")?;
     report(args, &run)

@@ -170,3 +170,25 @@ fn export_system_writes_matrices_and_mesh_vectors() {
     assert_eq!(v["meshes"].as_array().map(Vec::len), Some(6));
     assert_eq!(v["linear_time_invariant"], serde_json::Value::Bool(true));
 }
+
+#[test]
+fn decimated_time_series_keeps_every_kth_sample() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-decimate-{}", std::process::id()));
+    let o = epicyclic(&[
+        "simulate",
+        "--t-end",
+        "0.01",
+        "--window",
+        "0:0.01",
+        "--decimate",
+        "10",
+        "--out",
+        dir.to_str().expect("path"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv");
+    // 101 samples at Δt = 1e-4 s from 0 to 0.01 s; every 10th kept: 11 rows plus the header
+    assert_eq!(csv.lines().count(), 12);
+    let t: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').next().expect("t").parse().expect("num")).collect();
+    assert!((t[1] - 1e-3).abs() < 1e-12, "{t:?}");
+}
