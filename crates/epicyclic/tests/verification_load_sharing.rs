@@ -6,51 +6,14 @@
 //! with 6–7 digits; unless stated otherwise a value is checked to half a unit of its last printed
 //! digit, which the printed string itself fixes (see [`assert_printed`]).
 
+mod common;
+use common::*;
 use epicyclic::analysis::LoadSharing;
 use epicyclic::assembly::{assemble, System};
-use epicyclic::model::{preset, AnchorMode, ErrorsSpec, PerStar, TrainSpec};
+use epicyclic::model::{preset, AnchorMode, PerStar, TrainSpec};
 use epicyclic::solve::{PeriodicSolution, StaticSolution};
-use epicyclic::PeriodicRun;
 
 const N: usize = 3;
-
-fn paper() -> TrainSpec {
-    preset("paper").expect("preset")
-}
-
-fn error_free() -> TrainSpec {
-    let mut spec = paper();
-    spec.errors = ErrorsSpec::zero();
-    spec
-}
-
-fn run(spec: &TrainSpec) -> PeriodicRun {
-    PeriodicRun::new(spec).expect("run")
-}
-
-/// Asserts `actual` equals a value printed in MODEL.md to within half a unit of its last printed
-/// digit.
-fn assert_printed(actual: f64, printed: &str, what: &str) {
-    let expected: f64 = printed.parse().expect("number");
-    let (mantissa, exponent) = match printed.split_once(['e', 'E']) {
-        Some((m, e)) => (m, e.parse::<i32>().expect("exponent")),
-        None => (printed, 0),
-    };
-    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
-    let half_unit = 0.5 * 10f64.powi(exponent - decimals);
-    assert!(
-        (actual - expected).abs() <= half_unit,
-        "{what}: {actual} vs printed {printed} (±{half_unit:e}, off by {:e})",
-        actual - expected
-    );
-}
-
-/// Instantaneous LSC of every star of stage `k` (§9) from one row of mesh forces.
-fn lsc_of(system: &System, k: usize, forces: &[f64]) -> Vec<f64> {
-    let idx = &system.stages[k].meshes;
-    let total: f64 = idx.iter().map(|&m| forces[m]).sum();
-    idx.iter().map(|&m| idx.len() as f64 * forces[m] / total).collect()
-}
 
 /// Load sharing of an already assembled (possibly edited) system, by the same pipeline as
 /// [`PeriodicRun`]: exact periodic solution, 200 samples per fastest period, refined extrema.

@@ -2,46 +2,15 @@
 //! static solution), O8 (relabelling the stars), O14 (equal instantaneous LSC in both stages) and
 //! O20 (independence of masses, damping and speed in the quasi-static regime).
 
-use epicyclic::assembly::System;
+mod common;
+use common::*;
 use epicyclic::math::Lu;
-use epicyclic::model::{preset, AnchorMode, PerStar, TrainSpec};
+use epicyclic::model::{AnchorMode, PerStar, TrainSpec};
 use epicyclic::solve::StaticSolution;
 use epicyclic::PeriodicRun;
 use std::f64::consts::TAU;
 
 const N: usize = 3;
-
-fn paper() -> TrainSpec {
-    preset("paper").expect("preset")
-}
-
-fn run(spec: &TrainSpec) -> PeriodicRun {
-    PeriodicRun::new(spec).expect("run")
-}
-
-/// Asserts `actual` equals a value printed in MODEL.md to within half a unit of its last printed
-/// digit.
-fn assert_printed(actual: f64, printed: &str, what: &str) {
-    let expected: f64 = printed.parse().expect("number");
-    let (mantissa, exponent) = match printed.split_once(['e', 'E']) {
-        Some((m, e)) => (m, e.parse::<i32>().expect("exponent")),
-        None => (printed, 0),
-    };
-    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
-    let half_unit = 0.5 * 10f64.powi(exponent - decimals);
-    assert!(
-        (actual - expected).abs() <= half_unit,
-        "{what}: {actual} vs printed {printed} (±{half_unit:e}, off by {:e})",
-        actual - expected
-    );
-}
-
-/// Instantaneous LSC of every star of stage `k` (§9) from one row of mesh forces.
-fn lsc_of(system: &System, k: usize, forces: &[f64]) -> Vec<f64> {
-    let idx = &system.stages[k].meshes;
-    let total: f64 = idx.iter().map(|&m| forces[m]).sum();
-    idx.iter().map(|&m| idx.len() as f64 * forces[m] / total).collect()
-}
 
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))

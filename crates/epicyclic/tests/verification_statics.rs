@@ -2,9 +2,11 @@
 //! displacements of §4.8), O10 (equal constant errors are absorbed), O11 (floating members absorb
 //! their own errors) and O15 (`SunAnchored` and `RingAnchored` give the same mesh forces).
 
+mod common;
+use common::*;
 use epicyclic::assembly::{assemble, System};
 use epicyclic::math::Lu;
-use epicyclic::model::{preset, AnchorMode, ErrorsSpec, PerStar, TrainSpec};
+use epicyclic::model::{preset, AnchorMode, PerStar, TrainSpec};
 use epicyclic::solve::StaticSolution;
 use epicyclic::PeriodicRun;
 use std::f64::consts::TAU;
@@ -16,40 +18,10 @@ fn system_of(spec: &TrainSpec) -> System {
     assemble(&train).expect("assembles")
 }
 
-fn error_free() -> TrainSpec {
-    let mut spec = preset("paper").expect("preset");
-    spec.errors = ErrorsSpec::zero();
-    spec
-}
-
 fn statics(spec: &TrainSpec) -> (System, StaticSolution) {
     let system = system_of(spec);
     let sol = StaticSolution::solve(&system).expect("static solve");
     (system, sol)
-}
-
-/// Instantaneous LSC of every star of stage `k` (§9) from one row of mesh forces.
-fn lsc_of(system: &System, k: usize, forces: &[f64]) -> Vec<f64> {
-    let idx = &system.stages[k].meshes;
-    let total: f64 = idx.iter().map(|&m| forces[m]).sum();
-    idx.iter().map(|&m| idx.len() as f64 * forces[m] / total).collect()
-}
-
-/// Asserts `actual` equals a value printed in MODEL.md to within half a unit of its last printed
-/// digit (the printed string fixes the tolerance).
-fn assert_printed(actual: f64, printed: &str, what: &str) {
-    let expected: f64 = printed.parse().expect("number");
-    let (mantissa, exponent) = match printed.split_once(['e', 'E']) {
-        Some((m, e)) => (m, e.parse::<i32>().expect("exponent")),
-        None => (printed, 0),
-    };
-    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
-    let half_unit = 0.5 * 10f64.powi(exponent - decimals);
-    assert!(
-        (actual - expected).abs() <= half_unit,
-        "{what}: {actual:e} vs printed {printed} (±{half_unit:e}, off by {:e})",
-        actual - expected
-    );
 }
 
 /// Drive-flank geometry of the default train from the basic data of §2.1–§2.2, computed here
