@@ -68,9 +68,9 @@ fn main() {
     };
     if let Err(err) = result {
         // `epicyclic run | head` closes the pipe early: that is not an error of ours
-        let broken_pipe = err
-            .chain()
-            .any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe));
+        let broken_pipe = err.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+        });
         if broken_pipe {
             std::process::exit(0);
         }

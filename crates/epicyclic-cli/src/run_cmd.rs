@@ -54,7 +54,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
         std::fs::write(dir.join("summary.json"), summary.to_json()?).context("writing summary.json")?;
         if args.plot {
             let label = format!("{} (exact periodic)", args.model.label());
-            crate::history_plot::write_time_histories(dir, &run.system, &label, &run.times_s, &run.mesh_forces_n)?;
+            crate::history_plot::write_time_histories(
+                dir,
+                &run.system,
+                &label,
+                &run.times_s,
+                &run.mesh_forces_n,
+            )?;
         }
     }
     match args.format {

@@ -201,7 +201,13 @@ fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
         if args.plot {
             let label = format!("{} ({})", args.model.label(), summary.method);
             let traj = &run.trajectory;
-            crate::history_plot::write_time_histories(dir, &run.system, &label, &traj.times_s, &traj.mesh_forces_n)?;
+            crate::history_plot::write_time_histories(
+                dir,
+                &run.system,
+                &label,
+                &traj.times_s,
+                &traj.mesh_forces_n,
+            )?;
         }
     }
     match args.format {

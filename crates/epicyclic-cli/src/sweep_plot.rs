@@ -29,14 +29,16 @@ pub fn write(
     }
     let mut groups: BTreeMap<String, Vec<&[String]>> = BTreeMap::new();
     for r in rows {
-        let key = others.iter().map(|&c| format!("{}={}", columns[c].name, r[c])).collect::<Vec<_>>().join(", ");
+        let key =
+            others.iter().map(|&c| format!("{}={}", columns[c].name, r[c])).collect::<Vec<_>>().join(", ");
         groups.entry(key).or_default().push(r);
     }
     let x_axis = Axis::new(&paths[0], "model-file units");
     let mut written = Vec::new();
     let lsc_cols: Vec<(String, usize)> =
         (1..=2).filter_map(|k| col(&format!("stage{k}_lsc")).map(|c| (format!("stage {k}"), c))).collect();
-    let mut chart = LineChart::new("Stage load-sharing coefficient", x_axis.clone(), Axis::new("stage LSC", "–"));
+    let mut chart =
+        LineChart::new("Stage load-sharing coefficient", x_axis.clone(), Axis::new("stage LSC", "–"));
     add_curves(&mut chart, &groups, &lsc_cols, x_of);
     written.extend(chart.write(&dir.join("sweep_lsc"))?);
     if per_star {
@@ -48,8 +50,11 @@ pub fn write(
                 Some((rest.replace('_', " "), i))
             })
             .collect();
-        let mut chart =
-            LineChart::new("Largest LSC of each star", x_axis, Axis::new("maximum load-sharing coefficient", "–"));
+        let mut chart = LineChart::new(
+            "Largest LSC of each star",
+            x_axis,
+            Axis::new("maximum load-sharing coefficient", "–"),
+        );
         add_curves(&mut chart, &groups, &star_cols, x_of);
         written.extend(chart.write(&dir.join("sweep_star_lsc"))?);
     }

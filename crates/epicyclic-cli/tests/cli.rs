@@ -189,6 +189,7 @@ fn decimated_time_series_keeps_every_kth_sample() {
     let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv");
     // 101 samples at Δt = 1e-4 s from 0 to 0.01 s; every 10th kept: 11 rows plus the header
     assert_eq!(csv.lines().count(), 12);
-    let t: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').next().expect("t").parse().expect("num")).collect();
+    let t: Vec<f64> =
+        csv.lines().skip(1).map(|l| l.split(',').next().expect("t").parse().expect("num")).collect();
     assert!((t[1] - 1e-3).abs() < 1e-12, "{t:?}");
 }

@@ -34,8 +34,13 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_of(system: &System, method: Method, t_end: f64) -> usize {
-    let config =
-        SimConfig { method, t_end_s: t_end, output_dt_s: 1e-3, initial: InitialState::FrozenStatic, min_step_s: 1e-12 };
+    let config = SimConfig {
+        method,
+        t_end_s: t_end,
+        output_dt_s: 1e-3,
+        initial: InitialState::FrozenStatic,
+        min_step_s: 1e-12,
+    };
     let before = count();
     simulate(system, &config, &mut NullObserver).expect("runs");
     count() - before

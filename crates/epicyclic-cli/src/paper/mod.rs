@@ -90,7 +90,13 @@ pub fn run(args: &PaperArgs) -> Result<()> {
 }
 
 /// The spec of one point.
-pub fn point_spec(base: &TrainSpec, study: &Study, variant: usize, mode: AnchorMode, x: f64) -> Result<TrainSpec> {
+pub fn point_spec(
+    base: &TrainSpec,
+    study: &Study,
+    variant: usize,
+    mode: AnchorMode,
+    x: f64,
+) -> Result<TrainSpec> {
     let v = &study.variants[variant];
     let mut spec = base.clone();
     spec.anchor = mode;
@@ -187,8 +193,11 @@ fn write_study_csv(dir: &Path, study: &Study, k: usize, points: &[Point]) -> Res
 fn plot_study(dir: &Path, study: &Study, k: usize, points: &[Point]) -> Result<()> {
     for (v, variant) in study.variants.iter().enumerate() {
         let title = format!("{} ({}): {}", study.title, study.source, variant.name);
-        let mut chart =
-            LineChart::new(&title, Axis::new(study.x_label, study.x_unit), Axis::new("stage load-sharing coefficient", "–"));
+        let mut chart = LineChart::new(
+            &title,
+            Axis::new(study.x_label, study.x_unit),
+            Axis::new("stage load-sharing coefficient", "–"),
+        );
         for (m, mode) in MODES.iter().enumerate() {
             for stage in 0..2 {
                 let pts: Vec<(f64, f64)> = series(points, k, v, m)

@@ -46,7 +46,10 @@ fn table(out: &mut String, study: &Study, points: &[Point], s: usize) {
     for (v, variant) in study.variants.iter().enumerate() {
         let c = curves(points, s, v);
         let _ = writeln!(out, "\n*{}*\n", variant.name);
-        let mut header = format!("| {} [{}] | SunAnchored Ω₁ | SunAnchored Ω₂ | PaperCompat Ω₁ | PaperCompat Ω₂ |", study.x_label, study.x_unit);
+        let mut header = format!(
+            "| {} [{}] | SunAnchored Ω₁ | SunAnchored Ω₂ | PaperCompat Ω₁ | PaperCompat Ω₂ |",
+            study.x_label, study.x_unit
+        );
         let mut rule = String::from("|---|---|---|---|---|");
         if paper_col {
             header.push_str(" paper |");
@@ -74,7 +77,13 @@ fn table(out: &mut String, study: &Study, points: &[Point], s: usize) {
             .filter(|p| p.lsc.is_err())
             .collect();
         for p in failed {
-            let _ = writeln!(out, "\nfailed point ({:?}, x = {}): {}", MODES[p.mode], study.x[p.x], p.lsc.as_ref().err().map_or("", |e| e));
+            let _ = writeln!(
+                out,
+                "\nfailed point ({:?}, x = {}): {}",
+                MODES[p.mode],
+                study.x[p.x],
+                p.lsc.as_ref().err().map_or("", |e| e)
+            );
         }
     }
 }
@@ -279,7 +288,14 @@ pub fn render(studies: &[Study], points: &[Point], histories: &Histories) -> Str
     for (mode, run) in MODES.iter().zip(&histories.runs) {
         let s = &run.sharing.stages;
         let mean = |k: usize| s[k].mean_force_n.iter().sum::<f64>() / s[k].mean_force_n.len() as f64;
-        let _ = writeln!(out, "| {mode:?} | {:.6} | {:.6} | {:.1} | {:.1} |", s[0].lsc, s[1].lsc, mean(0), mean(1));
+        let _ = writeln!(
+            out,
+            "| {mode:?} | {:.6} | {:.6} | {:.1} | {:.1} |",
+            s[0].lsc,
+            s[1].lsc,
+            mean(0),
+            mean(1)
+        );
     }
     let _ = writeln!(out, "| paper (Figs 16, 17) | 1.3685 | 1.5565 | – | – |\n");
     let sa = &histories.runs[0].sharing.stages;

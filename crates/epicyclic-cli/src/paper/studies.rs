@@ -62,7 +62,9 @@ fn variant(name: &str, paths: &[&str]) -> Variant {
 fn keep_axial(bodies: &[&str]) -> Vec<(String, String)> {
     bodies
         .iter()
-        .map(|b| (format!("supports.{b}.axial_n_per_m"), if *b == "ring" { "1e13" } else { "2e13" }.to_string()))
+        .map(|b| {
+            (format!("supports.{b}.axial_n_per_m"), if *b == "ring" { "1e13" } else { "2e13" }.to_string())
+        })
         .collect()
 }
 
@@ -70,8 +72,12 @@ fn range(start: f64, stop: f64, count: usize) -> Vec<f64> {
     (0..count).map(|i| start + (stop - start) * i as f64 / (count - 1) as f64).collect()
 }
 
-const BODIES: [(&str, &str); 4] =
-    [("sun", "sun"), ("ring (internal gear)", "ring"), ("large stars", "large_star"), ("small stars", "small_star")];
+const BODIES: [(&str, &str); 4] = [
+    ("sun", "sun"),
+    ("ring (internal gear)", "ring"),
+    ("large stars", "large_star"),
+    ("small stars", "small_star"),
+];
 
 /// Every study of the paper, in report order.
 pub fn studies() -> Vec<Study> {
