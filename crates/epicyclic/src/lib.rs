@@ -17,6 +17,7 @@
 
 pub mod analysis;
 pub mod assembly;
+pub mod contact;
 pub mod gear;
 pub mod math;
 pub mod mesh;

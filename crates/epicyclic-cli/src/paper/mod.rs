@@ -169,7 +169,7 @@ fn speed_check(base: &TrainSpec, studies: &[Study]) -> Result<(f64, f64, f64)> {
 }
 
 /// Points of one study, variant and mode, in x order.
-pub fn series<'a>(points: &'a [Point], study: usize, variant: usize, mode: usize) -> Vec<&'a Point> {
+pub fn series(points: &[Point], study: usize, variant: usize, mode: usize) -> Vec<&Point> {
     points.iter().filter(|p| p.study == study && p.variant == variant && p.mode == mode).collect()
 }
 

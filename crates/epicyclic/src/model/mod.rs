@@ -54,6 +54,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "adams-verification",
         "the paper's ADAMS run (§VII): RingAnchored, 0.01 s speed and torque ramps, IMPACT law, contact-line stiffness, 0.5 s",
     ),
+    (
+        "adams-paper",
+        "the ADAMS virtual prototype as CONTACT.md §9 defines it: adams-verification with perfect geometry (no errors)",
+    ),
 ];
 
 /// The built-in preset `name`.
@@ -67,6 +71,10 @@ pub fn preset(name: &str) -> Result<TrainSpec, ModelError> {
         }
         "paper-compat" => spec.anchor = AnchorMode::PaperCompat,
         "adams-verification" => adams_verification(&mut spec),
+        "adams-paper" => {
+            adams_verification(&mut spec);
+            spec.errors = ErrorsSpec::zero();
+        }
         _ => {
             let known = PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ");
             return Err(ModelError::UnknownPreset { name: name.to_string(), known });

@@ -91,6 +91,93 @@ pub struct TrainSpec {
     pub errors: ErrorsSpec,
     /// Time-integration settings used by `simulate` (ignored by the exact periodic solution).
     pub simulation: SimulationSpec,
+    /// Settings of the tooth-contact verification model (`epicyclic verify`; CONTACT.md §10).
+    /// The lumped model ignores them. Omitted from written files while at their defaults.
+    #[serde(skip_serializing_if = "ContactSpec::is_default")]
+    pub contact: ContactSpec,
+}
+
+/// How a transverse slice shares the force of its piece of contact line (CONTACT.md §4.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum SliceWeighting {
+    /// Fraction of the slice's contact-line piece on the active flanks: the summed line length
+    /// equals MODEL.md §6.4's L(τ) exactly, for any number of slices (default).
+    #[default]
+    Linear,
+    /// 1 when the slice's contact point is on the active flanks, else 0 (spur-slice count; the
+    /// stiffness jumps and agrees with L(τ) only to O(1/n_s)).
+    Sharp,
+    /// Linear weights rescaled so that every mesh flank's total is n_s ε_α: constant mesh
+    /// stiffness with the exact contact geometry (test mode for the constant-stiffness comparison).
+    Normalised,
+}
+
+/// Helix twist sign h of each tooth set (CONTACT.md §2.5, C3): ±1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HelixSignsSpec {
+    /// Ring.
+    pub ring: i32,
+    /// Every small star.
+    pub small_star: i32,
+    /// Every large star.
+    pub large_star: i32,
+    /// Sun.
+    pub sun: i32,
+}
+
+impl Default for HelixSignsSpec {
+    fn default() -> Self {
+        Self { ring: -1, small_star: -1, large_star: -1, sun: 1 }
+    }
+}
+
+/// The tooth-contact model's own parameters (CONTACT.md §10). Everything else (geometry, masses,
+/// supports, loads, errors, drive mode) comes from the rest of the model file. The contact law
+/// follows each stage's `law`: `Impact` stays IMPACT per slice contact, any other law becomes the
+/// unilateral linear law calibrated to the stage's mesh stiffness and damping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactSpec {
+    /// Transverse slices n_s across each face width.
+    pub slices: u32,
+    /// Arc thinning Δs of every tooth at its reference circle [mm], split equally between the two
+    /// flanks (C4); the circumferential backlash of a mesh is the sum over its two gears.
+    pub thinning_mm: f64,
+    /// Slice weighting.
+    pub weighting: SliceWeighting,
+    /// Whether the coast flanks can come into contact.
+    pub coast_contact: bool,
+    /// Helix twist signs (the default reproduces MODEL.md's χ = +1).
+    pub helix_signs: HelixSignsSpec,
+    /// Assembly clocking θ_I⁰ of the ring [rad] (the stars are clocked to zero drive gap).
+    pub ring_clocking_rad: f64,
+    /// Assembly clocking θ_S⁰ of the sun [rad].
+    pub sun_clocking_rad: f64,
+    /// HHT-α time step of the contact model [s] (CONTACT.md §6.4).
+    pub dt_s: f64,
+}
+
+impl Default for ContactSpec {
+    fn default() -> Self {
+        Self {
+            slices: 20,
+            thinning_mm: 0.1,
+            weighting: SliceWeighting::Linear,
+            coast_contact: true,
+            helix_signs: HelixSignsSpec::default(),
+            ring_clocking_rad: 0.0,
+            sun_clocking_rad: 0.0,
+            dt_s: 2e-5,
+        }
+    }
+}
+
+impl ContactSpec {
+    /// True when every field has its default value (the section is then not written).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// Tooth numbers z of the four gear kinds.
@@ -465,6 +552,7 @@ impl Default for TrainSpec {
             bodies: BodiesSpec::default(),
             errors: ErrorsSpec::default(),
             simulation: SimulationSpec::default(),
+            contact: ContactSpec::default(),
         }
     }
 }

@@ -113,6 +113,27 @@ pub struct SimulationSettings {
     pub initial: super::InitialState,
 }
 
+/// Validated settings of the tooth-contact model (CONTACT.md §10), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ContactSettings {
+    /// Transverse slices n_s per face width.
+    pub slices: usize,
+    /// Reference-circle arc thinning Δs of every tooth [m].
+    pub thinning_m: f64,
+    /// Slice weighting.
+    pub weighting: super::SliceWeighting,
+    /// Whether the coast flanks can come into contact.
+    pub coast_contact: bool,
+    /// Helix twist signs h of ring, small star, large star and sun (±1).
+    pub helix_signs: [f64; 4],
+    /// Assembly clocking θ_I⁰ of the ring [rad].
+    pub ring_clocking_rad: f64,
+    /// Assembly clocking θ_S⁰ of the sun [rad].
+    pub sun_clocking_rad: f64,
+    /// HHT-α time step [s].
+    pub dt_s: f64,
+}
+
 /// Torsional shafts and springs to the nominally rotating ground (§4.5).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Shafts {
@@ -159,6 +180,8 @@ pub struct GearTrain {
     pub torque_ramp_s: Option<f64>,
     /// Time-integration settings.
     pub simulation: SimulationSettings,
+    /// Settings of the tooth-contact verification model (SI).
+    pub contact: ContactSettings,
     /// Non-fatal findings of validation (for example thin tooth tips).
     pub warnings: Vec<String>,
 }

@@ -137,6 +137,7 @@ impl TrainSpec {
             speed_ramp_s: optional_positive("operating.speed_ramp_s", self.operating.speed_ramp_s, "s")?,
             torque_ramp_s: optional_positive("operating.torque_ramp_s", self.operating.torque_ramp_s, "s")?,
             simulation: self.simulation_settings(speed * std::f64::consts::TAU / 60.0)?,
+            contact: self.contact_settings()?,
             warnings,
         };
         train.load_torque_nm = match self.operating.load_torque_nm {
@@ -524,6 +525,39 @@ impl TrainSpec {
             rtol: positive("simulation.rtol", s.rtol, "")?,
             atol: positive("simulation.atol", s.atol, "m")?,
             initial: s.initial,
+        })
+    }
+
+    /// The `[contact]` section (CONTACT.md §10).
+    fn contact_settings(&self) -> Result<ContactSettings, ModelError> {
+        let c = &self.contact;
+        if !(1..=1000).contains(&c.slices) {
+            return Err(invalid("contact.slices", c.slices, "must be between 1 and 1000"));
+        }
+        let thinning = non_negative("contact.thinning_mm", c.thinning_mm, "mm")?;
+        let module_mm = self.tooth.module_mm;
+        if thinning >= 0.25 * module_mm {
+            return Err(invalid(
+                "contact.thinning_mm",
+                format!("{thinning} mm"),
+                format!("must be below a quarter module ({} mm)", 0.25 * module_mm),
+            ));
+        }
+        let h = &c.helix_signs;
+        Ok(ContactSettings {
+            slices: c.slices as usize,
+            thinning_m: thinning * MM,
+            weighting: c.weighting,
+            coast_contact: c.coast_contact,
+            helix_signs: [
+                unit_sign("contact.helix_signs.ring", h.ring)?,
+                unit_sign("contact.helix_signs.small_star", h.small_star)?,
+                unit_sign("contact.helix_signs.large_star", h.large_star)?,
+                unit_sign("contact.helix_signs.sun", h.sun)?,
+            ],
+            ring_clocking_rad: finite("contact.ring_clocking_rad", c.ring_clocking_rad, "rad")?,
+            sun_clocking_rad: finite("contact.sun_clocking_rad", c.sun_clocking_rad, "rad")?,
+            dt_s: positive("contact.dt_s", c.dt_s, "s")?,
         })
     }
 

@@ -7,21 +7,27 @@
 //! has a constant J: it is factorised once and each step is one solve. Nonlinear laws refactorise
 //! J at every iteration until β Δt² ‖Δa‖∞ < 10⁻¹² m. α = 0 is Newmark's average acceleration,
 //! which conserves energy for linear undamped systems; α < 0 damps unresolved stiff modes.
+//!
+//! The integrator is generic over a [`SecondOrder`] model, so the lumped model and the
+//! tooth-contact model (CONTACT.md §6.4) share it. A model may ask for a shorter step while a
+//! short event lasts ([`SecondOrder::step_limit_s`]); the step Δt is then cut into 2ᵏ equal
+//! sub-steps, as after a Newton failure.
 
-use super::integrate::{IntegrationError, RunStats, Stepper};
-use crate::assembly::{Evaluator, System};
+use super::integrate::{IntegrationError, RunStats, SecondOrder, Stepper};
 use crate::math::{LuWorkspace, Matrix};
 
 const NEWTON_TOL_M: f64 = 1e-12;
 const NEWTON_MAX: u32 = 40;
+const MAX_PIECES: u32 = 256;
 
-pub(crate) struct Hht<'a> {
-    ev: Evaluator<'a>,
+pub(crate) struct Hht<M: SecondOrder> {
+    ev: M,
     dt: f64,
     alpha: f64,
     beta: f64,
     gamma: f64,
     linear: bool,
+    t_start: f64,
     n_steps: u64,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -44,31 +50,29 @@ pub(crate) struct Hht<'a> {
     r: Vec<f64>,
 }
 
-impl<'a> Hht<'a> {
+impl<M: SecondOrder> Hht<M> {
+    /// HHT-α on `model` with step `dt` from (q₀, v₀) at time `t_start`.
     pub(crate) fn new(
-        system: &'a System,
+        mut ev: M,
         dt: f64,
         alpha: f64,
+        t_start: f64,
         q0: &[f64],
         v0: &[f64],
         stats: &mut RunStats,
     ) -> Result<Self, IntegrationError> {
-        let n = system.dof_count();
+        let n = ev.dof_count();
         let beta = (1.0 - alpha).powi(2) / 4.0;
         let gamma = 0.5 - alpha;
-        let linear = system.meshes.iter().all(|m| m.is_linear_time_invariant());
-        let mut ev = Evaluator::new(system);
         // base = M + (1+α)(γΔt C_s + βΔt² K_s); for a linear system the meshes go in once
         let mut base = Matrix::zeros(n, n);
         let (kc, cc) = ((1.0 + alpha) * beta * dt * dt, (1.0 + alpha) * gamma * dt);
-        let (ks, cs) = if linear {
-            (&system.stiffness, &system.damping)
-        } else {
-            (&system.stiffness_structural, &system.damping_structural)
-        };
+        let linear = ev.linear_matrices().is_some();
+        let (ks, cs) = ev.linear_matrices().unwrap_or_else(|| ev.structural_matrices());
+        let mass = ev.mass();
         for j in 0..n {
-            for i in 0..n {
-                let m = if i == j { system.mass[i] } else { 0.0 };
+            for (i, &mi) in mass.iter().enumerate() {
+                let m = if i == j { mi } else { 0.0 };
                 base.set(i, j, m + kc * ks.get(i, j) + cc * cs.get(i, j));
             }
         }
@@ -76,17 +80,18 @@ impl<'a> Hht<'a> {
         if linear {
             stats.factorizations += 1;
             if !lu.factor(&base) {
-                return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: 0.0 });
+                return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t_start });
             }
         }
-        // a₀ = M⁻¹ (F0(0) − f(q₀, v₀, 0))
+        // a₀ = M⁻¹ (F0(t₀) − f(q₀, v₀, t₀))
         let mut f_n = vec![0.0; n];
         let mut load_n = vec![0.0; n];
-        ev.set_time(0.0);
+        ev.set_time(t_start);
         ev.internal_force(q0, v0, &mut f_n);
         stats.rhs_evaluations += 1;
         ev.loads(&mut load_n);
-        let a: Vec<f64> = (0..n).map(|i| (load_n[i] - f_n[i]) / system.mass[i]).collect();
+        let mass = ev.mass();
+        let a: Vec<f64> = (0..n).map(|i| (load_n[i] - f_n[i]) / mass[i]).collect();
         Ok(Self {
             ev,
             dt,
@@ -94,6 +99,7 @@ impl<'a> Hht<'a> {
             beta,
             gamma,
             linear,
+            t_start,
             n_steps: 0,
             q: q0.to_vec(),
             v: v0.to_vec(),
@@ -135,7 +141,7 @@ impl<'a> Hht<'a> {
                 self.jac.copy_from(&self.base);
                 self.add_scaled_mass_and_structure(h);
                 let (kc, cc) = ((1.0 + self.alpha) * beta * h * h, (1.0 + self.alpha) * gamma * h);
-                self.ev.add_mesh_tangent(kc, cc, &mut self.jac);
+                self.ev.add_state_tangent(kc, cc, &mut self.jac);
                 stats.factorizations += 1;
                 if !self.lu.factor(&self.jac) {
                     break Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t1 });
@@ -143,12 +149,10 @@ impl<'a> Hht<'a> {
             }
             self.r.iter_mut().for_each(|x| *x = -*x);
             self.lu.solve_in_place(&mut self.r);
-            let mut largest: f64 = 0.0;
             for (ai, di) in a1.iter_mut().zip(&self.r) {
                 *ai += di;
-                largest = largest.max(di.abs());
             }
-            let correction = largest * beta * h * h;
+            let correction = self.ev.correction_m(&self.r) * beta * h * h;
             if self.linear || correction < NEWTON_TOL_M {
                 break Ok(());
             }
@@ -176,15 +180,15 @@ impl<'a> Hht<'a> {
         if h == self.dt {
             return;
         }
-        let sys = self.ev.system();
+        let (ks_m, cs_m) = self.ev.structural_matrices();
         let n = self.q.len();
         let al = 1.0 + self.alpha;
         let (kc, cc) = (al * self.beta * h * h, al * self.gamma * h);
         let (kd, cd) = (al * self.beta * self.dt * self.dt, al * self.gamma * self.dt);
         for j in 0..n {
             for i in 0..n {
-                let ks = sys.stiffness_structural.get(i, j);
-                let cs = sys.damping_structural.get(i, j);
+                let ks = ks_m.get(i, j);
+                let cs = cs_m.get(i, j);
                 self.jac.add(i, j, (kc - kd) * ks + (cc - cd) * cs);
             }
         }
@@ -200,7 +204,7 @@ impl<'a> Hht<'a> {
         self.ev.internal_force(&self.q, &self.v, &mut self.f1);
         stats.rhs_evaluations += 1;
         let al = self.alpha;
-        let mass = &self.ev.system().mass;
+        let mass = self.ev.mass();
         for (i, (r, &ai)) in self.r.iter_mut().zip(a1).enumerate() {
             *r = mass[i] * ai + (1.0 + al) * (self.f1[i] - self.load1[i])
                 - al * (self.f_n[i] - self.load_n[i]);
@@ -208,9 +212,9 @@ impl<'a> Hht<'a> {
     }
 }
 
-impl Stepper for Hht<'_> {
+impl<M: SecondOrder> Stepper for Hht<M> {
     fn time(&self) -> f64 {
-        self.n_steps as f64 * self.dt
+        self.t_start + self.n_steps as f64 * self.dt
     }
 
     fn state(&self) -> (&[f64], &[f64]) {
@@ -226,7 +230,12 @@ impl Stepper for Hht<'_> {
         self.a_prev.copy_from_slice(&self.a);
         self.f_prev.copy_from_slice(&self.f_n);
         self.load_prev.copy_from_slice(&self.load_n);
-        let mut pieces: u32 = 1;
+        let mut pieces: u32 = match self.ev.step_limit_s() {
+            Some(limit) if limit < self.dt => {
+                ((self.dt / limit).ceil() as u32).next_power_of_two().min(MAX_PIECES)
+            }
+            _ => 1,
+        };
         loop {
             let h = self.dt / f64::from(pieces);
             let mut result = Ok(());
@@ -238,7 +247,7 @@ impl Stepper for Hht<'_> {
             }
             match result {
                 Ok(()) => break,
-                Err(e) if self.linear || pieces >= 256 => return Err(e),
+                Err(e) if self.linear || pieces >= MAX_PIECES => return Err(e),
                 Err(_) => {
                     self.q.copy_from_slice(&self.q_prev);
                     self.v.copy_from_slice(&self.v_prev);

@@ -5,6 +5,7 @@ use super::dopri::DormandPrince;
 use super::hht::Hht;
 use super::observer::{Flow, Observer, Sample};
 use crate::assembly::{Evaluator, System};
+use crate::contact::{ContactEvaluator, ContactSampler};
 use crate::math::{LuWorkspace, Matrix};
 use crate::model::InitialState;
 use std::time::Instant;
@@ -131,6 +132,150 @@ pub enum IntegrationError {
     BadConfig(String),
 }
 
+/// A second-order model `M q̈ = F0(t) − f(q, q̇, t)` with a diagonal mass matrix, as the implicit
+/// integrator sees it. The lumped [`Evaluator`] and the tooth-contact model's evaluator both
+/// implement it, so HHT-α is written once. `f` is the internal force (springs, dampers, mesh or
+/// contact forces) and `F0` the applied loads. The tangent of `f` splits into a constant
+/// structural part and a state-dependent part from the last [`SecondOrder::internal_force`] call.
+pub(crate) trait SecondOrder {
+    /// Number of coordinates n.
+    fn dof_count(&self) -> usize;
+    /// Diagonal of M (kg, or kg·m² for angle coordinates).
+    fn mass(&self) -> &[f64];
+    /// Sets the time of the next evaluations [s].
+    fn set_time(&mut self, t: f64);
+    /// `out = f(q, q̇, t)` at the current time; remembers what the tangent needs.
+    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]);
+    /// `out = F0(t)` at the current time.
+    fn loads(&self, out: &mut [f64]);
+    /// (K, C) when f is linear with constant coefficients (the iteration matrix is then constant).
+    fn linear_matrices(&self) -> Option<(&Matrix, &Matrix)>;
+    /// The constant structural part (K_s, C_s) of the tangent.
+    fn structural_matrices(&self) -> (&Matrix, &Matrix);
+    /// `out += a K_state + b C_state`: the state-dependent tangent of the last internal-force call.
+    fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix);
+    /// Size of a displacement correction [m] (angle coordinates times their radius).
+    fn correction_m(&self, dq: &[f64]) -> f64 {
+        dq.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+    }
+    /// Largest step the model currently allows [s] (for example while a short impact lasts).
+    fn step_limit_s(&self) -> Option<f64> {
+        None
+    }
+}
+
+impl SecondOrder for Evaluator<'_> {
+    fn dof_count(&self) -> usize {
+        self.system().dof_count()
+    }
+    fn mass(&self) -> &[f64] {
+        &self.system().mass
+    }
+    fn set_time(&mut self, t: f64) {
+        Evaluator::set_time(self, t);
+    }
+    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        Evaluator::internal_force(self, q, v, out);
+    }
+    fn loads(&self, out: &mut [f64]) {
+        Evaluator::loads(self, out);
+    }
+    fn linear_matrices(&self) -> Option<(&Matrix, &Matrix)> {
+        let s = self.system();
+        s.meshes.iter().all(|m| m.is_linear_time_invariant()).then_some((&s.stiffness, &s.damping))
+    }
+    fn structural_matrices(&self) -> (&Matrix, &Matrix) {
+        let s = self.system();
+        (&s.stiffness_structural, &s.damping_structural)
+    }
+    fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix) {
+        self.add_mesh_tangent(a, b, out);
+    }
+}
+
+impl SecondOrder for ContactEvaluator<'_> {
+    fn dof_count(&self) -> usize {
+        self.model().dof_count()
+    }
+    fn mass(&self) -> &[f64] {
+        &self.model().mass
+    }
+    fn set_time(&mut self, t: f64) {
+        ContactEvaluator::set_time(self, t);
+    }
+    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        ContactEvaluator::internal_force(self, q, v, out);
+    }
+    fn loads(&self, out: &mut [f64]) {
+        ContactEvaluator::loads(self, out);
+    }
+    fn linear_matrices(&self) -> Option<(&Matrix, &Matrix)> {
+        None
+    }
+    fn structural_matrices(&self) -> (&Matrix, &Matrix) {
+        let m = self.model();
+        (&m.stiffness_structural, &m.damping_structural)
+    }
+    fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix) {
+        ContactEvaluator::add_state_tangent(self, a, b, out);
+    }
+    fn correction_m(&self, dq: &[f64]) -> f64 {
+        ContactEvaluator::correction_m(self, dq)
+    }
+    fn step_limit_s(&self) -> Option<f64> {
+        ContactEvaluator::step_limit_s(self)
+    }
+}
+
+impl SampleSource for ContactSampler<'_> {
+    fn emit(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow {
+        ContactSampler::emit(self, t, q, v, observer)
+    }
+    fn dof_name(&self, i: usize) -> String {
+        ContactSampler::dof_name(self, i)
+    }
+}
+
+impl SimConfig {
+    /// HHT-α (the configured Δt and α) on another second-order model, from (q₀, v₀) at
+    /// `t_start` to `t_end_s`, with samples built by `source` at t_start + k Δt_out. The entry of
+    /// the tooth-contact model into the shared integrator.
+    pub(crate) fn run_hht<M: SecondOrder>(
+        &self,
+        model: M,
+        source: &mut dyn SampleSource,
+        t_start: f64,
+        q0: &[f64],
+        v0: &[f64],
+        observer: &mut dyn Observer,
+    ) -> Result<RunOutcome, IntegrationError> {
+        check(self)?;
+        let Method::Hht { dt_s, alpha } = self.method else {
+            return Err(IntegrationError::BadConfig("this model integrates with HHT-α only".into()));
+        };
+        if self.t_end_s.is_nan() || self.t_end_s <= t_start {
+            return Err(IntegrationError::BadConfig(format!(
+                "t_end = {} s must exceed the start time {t_start} s",
+                self.t_end_s
+            )));
+        }
+        let start = Instant::now();
+        let mut stats = RunStats::default();
+        let mut stepper = Hht::new(model, dt_s, alpha, t_start, q0, v0, &mut stats)?;
+        let stop = drive(&mut stepper, source, self, t_start, observer, &mut stats);
+        stats.wall_time_s = start.elapsed().as_secs_f64();
+        stop.map(|stop| RunOutcome { stop, stats })
+    }
+}
+
+/// What the output loop needs from a model: the sample handed to the observer, and DOF names.
+pub(crate) trait SampleSource {
+    /// Builds the sample at time t from (q, q̇) and hands it to `observer`.
+    fn emit(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow;
+    /// Name of coordinate i, for error messages.
+    fn dof_name(&self, i: usize) -> String;
+}
+
 /// A single-step method that can be driven by [`simulate`].
 pub(crate) trait Stepper {
     /// Current time.
@@ -153,23 +298,24 @@ pub fn simulate(
     let start = Instant::now();
     let mut stats = RunStats::default();
     let (q0, v0) = initial_state(system, config.initial, &mut stats)?;
+    let mut source = LumpedOutput::new(system);
     let outcome = match config.method {
         Method::Hht { dt_s, alpha } => {
-            let mut s = Hht::new(system, dt_s, alpha, &q0, &v0, &mut stats)?;
-            drive(&mut s, system, config, observer, &mut stats)
+            let mut s = Hht::new(Evaluator::new(system), dt_s, alpha, 0.0, &q0, &v0, &mut stats)?;
+            drive(&mut s, &mut source, config, 0.0, observer, &mut stats)
         }
         Method::DormandPrince { rtol, atol, fixed_step_s, max_step_s } => {
             let params =
                 super::dopri::Params { rtol, atol, fixed_step_s, max_step_s, min_step_s: config.min_step_s };
             let mut s = DormandPrince::new(system, params, &q0, &v0, &mut stats);
-            drive(&mut s, system, config, observer, &mut stats)
+            drive(&mut s, &mut source, config, 0.0, observer, &mut stats)
         }
     };
     stats.wall_time_s = start.elapsed().as_secs_f64();
     outcome.map(|stop| RunOutcome { stop, stats })
 }
 
-fn check(c: &SimConfig) -> Result<(), IntegrationError> {
+pub(crate) fn check(c: &SimConfig) -> Result<(), IntegrationError> {
     let bad = |m: String| Err(IntegrationError::BadConfig(m));
     if !(c.t_end_s.is_finite() && c.t_end_s > 0.0) {
         return bad(format!("t_end = {} s must be > 0", c.t_end_s));
@@ -200,36 +346,33 @@ fn check(c: &SimConfig) -> Result<(), IntegrationError> {
     Ok(())
 }
 
-fn drive(
+/// The output loop: hands the samples at t_start, t_start + Δt_out, … ≤ t_end to `observer`
+/// (interpolated within steps) and steps until t_end or until the observer stops the run.
+pub(crate) fn drive(
     stepper: &mut dyn Stepper,
-    system: &System,
+    source: &mut dyn SampleSource,
     config: &SimConfig,
+    t_start: f64,
     observer: &mut dyn Observer,
     stats: &mut RunStats,
 ) -> Result<StopReason, IntegrationError> {
-    let n = system.dof_count();
-    let mut out = Output {
-        ev: Evaluator::new(system),
-        q: vec![0.0; n],
-        v: vec![0.0; n],
-        f: vec![0.0; system.meshes.len()],
-        work: vec![0.0; n],
-    };
+    let n = stepper.state().0.len();
+    let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
     let mut k: u64 = 0;
     let t_end = config.t_end_s;
-    let next = |k: u64| k as f64 * config.output_dt_s;
+    let next = |k: u64| t_start + k as f64 * config.output_dt_s;
     loop {
         while next(k) <= stepper.time() * (1.0 + 1e-14) && next(k) <= t_end * (1.0 + 1e-14) {
             let t = next(k);
             if (t - stepper.time()).abs() <= 1e-14 * t.abs().max(1.0) {
-                let (q, v) = stepper.state();
-                out.q.copy_from_slice(q);
-                out.v.copy_from_slice(v);
+                let (qs, vs) = stepper.state();
+                q.copy_from_slice(qs);
+                v.copy_from_slice(vs);
             } else {
-                stepper.dense(t, &mut out.q, &mut out.v);
+                stepper.dense(t, &mut q, &mut v);
             }
             stats.samples += 1;
-            if out.emit(t, observer) == Flow::Stop {
+            if source.emit(t, &q, &v, observer) == Flow::Stop {
                 stats.t_final_s = stepper.time();
                 return Ok(StopReason::ObserverStopped);
             }
@@ -241,40 +384,55 @@ fn drive(
         }
         stepper.step(t_end, stats)?;
         let (q, v) = stepper.state();
-        check_finite(system, stepper.time(), q, v)?;
+        check_finite(|i| source.dof_name(i), stepper.time(), q, v)?;
     }
 }
 
-struct Output<'a> {
+/// Samples of the lumped model: the mesh forces by their laws.
+struct LumpedOutput<'a> {
     ev: Evaluator<'a>,
-    q: Vec<f64>,
-    v: Vec<f64>,
     f: Vec<f64>,
     work: Vec<f64>,
 }
 
-impl Output<'_> {
-    fn emit(&mut self, t: f64, observer: &mut dyn Observer) -> Flow {
-        self.ev.set_time(t);
-        // fills the per-mesh forces; the generalised force vector itself is not needed here
-        self.ev.internal_force(&self.q, &self.v, &mut self.work);
-        for (f, mf) in self.f.iter_mut().zip(&self.ev.forces) {
-            *f = mf.force_n;
+impl<'a> LumpedOutput<'a> {
+    fn new(system: &'a System) -> Self {
+        Self {
+            ev: Evaluator::new(system),
+            f: vec![0.0; system.meshes.len()],
+            work: vec![0.0; system.dof_count()],
         }
-        observer.observe(&Sample { t_s: t, q: &self.q, v: &self.v, mesh_forces_n: &self.f })
     }
 }
 
-/// Error if any entry of (q, v) is not finite.
-pub(crate) fn check_finite(system: &System, t: f64, q: &[f64], v: &[f64]) -> Result<(), IntegrationError> {
+impl SampleSource for LumpedOutput<'_> {
+    fn emit(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow {
+        self.ev.set_time(t);
+        // fills the per-mesh forces; the generalised force vector itself is not needed here
+        self.ev.internal_force(q, v, &mut self.work);
+        for (f, mf) in self.f.iter_mut().zip(&self.ev.forces) {
+            *f = mf.force_n;
+        }
+        observer.observe(&Sample { t_s: t, q, v, mesh_forces_n: &self.f })
+    }
+
+    fn dof_name(&self, i: usize) -> String {
+        self.ev.system().dof_name(i)
+    }
+}
+
+/// Error if any entry of (q, v) is not finite, naming the coordinate by `name`.
+pub(crate) fn check_finite(
+    name: impl Fn(usize) -> String,
+    t: f64,
+    q: &[f64],
+    v: &[f64],
+) -> Result<(), IntegrationError> {
     if let Some(i) = q.iter().position(|x| !x.is_finite()) {
-        return Err(IntegrationError::NonFinite { t_s: t, dof: system.dof_name(i) });
+        return Err(IntegrationError::NonFinite { t_s: t, dof: name(i) });
     }
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(IntegrationError::NonFinite {
-            t_s: t,
-            dof: format!("{} (velocity)", system.dof_name(i)),
-        });
+        return Err(IntegrationError::NonFinite { t_s: t, dof: format!("{} (velocity)", name(i)) });
     }
     Ok(())
 }
