@@ -27,6 +27,8 @@ pub(crate) struct Hht<M: SecondOrder> {
     beta: f64,
     gamma: f64,
     linear: bool,
+    /// f affine in the state (linear law, time-varying stiffness): one iteration per step.
+    affine: bool,
     t_start: f64,
     n_steps: u64,
     q: Vec<f64>,
@@ -68,6 +70,7 @@ impl<M: SecondOrder> Hht<M> {
         let mut base = Matrix::zeros(n, n);
         let (kc, cc) = ((1.0 + alpha) * beta * dt * dt, (1.0 + alpha) * gamma * dt);
         let linear = ev.linear_matrices().is_some();
+        let affine = ev.affine_in_state();
         let (ks, cs) = ev.linear_matrices().unwrap_or_else(|| ev.structural_matrices());
         let mass = ev.mass();
         for j in 0..n {
@@ -99,6 +102,7 @@ impl<M: SecondOrder> Hht<M> {
             beta,
             gamma,
             linear,
+            affine,
             t_start,
             n_steps: 0,
             q: q0.to_vec(),
@@ -153,7 +157,7 @@ impl<M: SecondOrder> Hht<M> {
                 *ai += di;
             }
             let correction = self.ev.correction_m(&self.r) * beta * h * h;
-            if self.linear || correction < NEWTON_TOL_M {
+            if self.linear || self.affine || correction < NEWTON_TOL_M {
                 break Ok(());
             }
             if iterations >= NEWTON_MAX || !correction.is_finite() {

@@ -154,6 +154,12 @@ pub(crate) trait SecondOrder {
     fn structural_matrices(&self) -> (&Matrix, &Matrix);
     /// `out += a K_state + b C_state`: the state-dependent tangent of the last internal-force call.
     fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix);
+    /// True when f is affine in (q, q̇) at every fixed time (coefficients may vary with time, as a
+    /// linear mesh law with time-varying stiffness): one Newton iteration with the tangent at that
+    /// time is then exact, and the convergence check is skipped.
+    fn affine_in_state(&self) -> bool {
+        false
+    }
     /// Size of a displacement correction [m] (angle coordinates times their radius).
     fn correction_m(&self, dq: &[f64]) -> f64 {
         dq.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
@@ -190,6 +196,9 @@ impl SecondOrder for Evaluator<'_> {
     }
     fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix) {
         self.add_mesh_tangent(a, b, out);
+    }
+    fn affine_in_state(&self) -> bool {
+        self.system().meshes.iter().all(|m| m.law.is_linear())
     }
 }
 
