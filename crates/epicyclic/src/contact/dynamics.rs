@@ -162,3 +162,54 @@ impl ContactRun {
         self.samples.iter().any(|s| s.meshes.iter().any(|m| m.coast_force_n > 0.0))
     }
 }
+
+// The tooth-contact model as a second-order system of the shared HHT-α integrator (the
+// dependency runs one way: contact uses solve).
+impl crate::solve::SecondOrder for ContactEvaluator<'_> {
+    fn dof_count(&self) -> usize {
+        self.model().dof_count()
+    }
+    fn mass(&self) -> &[f64] {
+        &self.model().mass
+    }
+    fn set_time(&mut self, t: f64) {
+        ContactEvaluator::set_time(self, t);
+    }
+    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        ContactEvaluator::internal_force(self, q, v, out);
+    }
+    fn loads(&self, out: &mut [f64]) {
+        ContactEvaluator::loads(self, out);
+    }
+    fn linear_matrices(&self) -> Option<(&crate::math::Matrix, &crate::math::Matrix)> {
+        None
+    }
+    fn structural_matrices(&self) -> (&crate::math::Matrix, &crate::math::Matrix) {
+        let m = self.model();
+        (&m.stiffness_structural, &m.damping_structural)
+    }
+    fn add_state_tangent(&self, a: f64, b: f64, out: &mut crate::math::Matrix) {
+        ContactEvaluator::add_state_tangent(self, a, b, out);
+    }
+    fn correction_m(&self, dq: &[f64]) -> f64 {
+        ContactEvaluator::correction_m(self, dq)
+    }
+    fn step_limit_s(&self) -> Option<f64> {
+        ContactEvaluator::step_limit_s(self)
+    }
+}
+
+impl crate::solve::SampleSource for ContactSampler<'_> {
+    fn emit(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        observer: &mut dyn crate::solve::Observer,
+    ) -> crate::solve::Flow {
+        ContactSampler::emit(self, t, q, v, observer)
+    }
+    fn dof_name(&self, i: usize) -> String {
+        ContactSampler::dof_name(self, i)
+    }
+}

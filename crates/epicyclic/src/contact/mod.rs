@@ -45,7 +45,6 @@ mod slice;
 mod statics;
 
 pub use compare::{refine_extremes, LumpedQuasiStatic};
-pub(crate) use dynamics::ContactSampler;
 pub use dynamics::{contact_sim_config, initial_state, simulate, simulate_from, ContactRun};
 pub use evaluate::{BodyPose, ContactEvaluator, FlankState};
 pub use geometry::{FlankSide, ToothSet, CCW, CW};

@@ -5,7 +5,6 @@ use super::dopri::DormandPrince;
 use super::hht::Hht;
 use super::observer::{Flow, Observer, Sample};
 use crate::assembly::{Evaluator, System};
-use crate::contact::{ContactEvaluator, ContactSampler};
 use crate::math::{LuWorkspace, Matrix};
 use crate::model::InitialState;
 use std::time::Instant;
@@ -199,49 +198,6 @@ impl SecondOrder for Evaluator<'_> {
     }
     fn affine_in_state(&self) -> bool {
         self.system().meshes.iter().all(|m| m.law.is_linear())
-    }
-}
-
-impl SecondOrder for ContactEvaluator<'_> {
-    fn dof_count(&self) -> usize {
-        self.model().dof_count()
-    }
-    fn mass(&self) -> &[f64] {
-        &self.model().mass
-    }
-    fn set_time(&mut self, t: f64) {
-        ContactEvaluator::set_time(self, t);
-    }
-    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        ContactEvaluator::internal_force(self, q, v, out);
-    }
-    fn loads(&self, out: &mut [f64]) {
-        ContactEvaluator::loads(self, out);
-    }
-    fn linear_matrices(&self) -> Option<(&Matrix, &Matrix)> {
-        None
-    }
-    fn structural_matrices(&self) -> (&Matrix, &Matrix) {
-        let m = self.model();
-        (&m.stiffness_structural, &m.damping_structural)
-    }
-    fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix) {
-        ContactEvaluator::add_state_tangent(self, a, b, out);
-    }
-    fn correction_m(&self, dq: &[f64]) -> f64 {
-        ContactEvaluator::correction_m(self, dq)
-    }
-    fn step_limit_s(&self) -> Option<f64> {
-        ContactEvaluator::step_limit_s(self)
-    }
-}
-
-impl SampleSource for ContactSampler<'_> {
-    fn emit(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow {
-        ContactSampler::emit(self, t, q, v, observer)
-    }
-    fn dof_name(&self, i: usize) -> String {
-        ContactSampler::dof_name(self, i)
     }
 }
 

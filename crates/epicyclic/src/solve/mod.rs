@@ -10,6 +10,7 @@ mod periodic;
 mod statics;
 
 pub use integrate::{simulate, IntegrationError, Method, RunOutcome, RunStats, SimConfig, StopReason};
+pub(crate) use integrate::{SampleSource, SecondOrder};
 pub use observer::{Decimate, Flow, NullObserver, Observer, Sample, Trajectory};
 pub use periodic::{HarmonicResponse, PeriodicSolution};
 pub use statics::StaticSolution;
