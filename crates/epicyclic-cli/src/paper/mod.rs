@@ -219,5 +219,32 @@ fn plot_study(dir: &Path, study: &Study, k: usize, points: &[Point]) -> Result<(
         }
         chart.write(&dir.join(format!("{}_{}", study.id, v + 1)))?;
     }
+    if study.variants.len() > 1 {
+        plot_overview(dir, study, k, points)?;
+    }
+    Ok(())
+}
+
+/// All variants of a study on one chart (as the paper draws them): stage-1 LSC in `SunAnchored`
+/// (solid) and `PaperCompat` (dashed) for each variant.
+fn plot_overview(dir: &Path, study: &Study, k: usize, points: &[Point]) -> Result<()> {
+    let title = format!("{} ({}), stage 1", study.title, study.source);
+    let mut chart = LineChart::new(
+        &title,
+        Axis::new(study.x_label, study.x_unit),
+        Axis::new("stage-1 load-sharing coefficient", "–"),
+    );
+    for (m, mode) in MODES.iter().enumerate() {
+        for (v, variant) in study.variants.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = series(points, k, v, m)
+                .iter()
+                .filter_map(|p| p.lsc.as_ref().ok().map(|l| (study.x[p.x], l[0])))
+                .collect();
+            let s = Series::line(&format!("{}, {mode:?}", variant.name), pts.clone());
+            chart.push(if m == 0 { s } else { s.dashed() });
+            chart.push(Series::markers("", pts));
+        }
+    }
+    chart.write(&dir.join(format!("{}_all", study.id)))?;
     Ok(())
 }
