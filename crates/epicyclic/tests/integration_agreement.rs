@@ -2,7 +2,7 @@
 //! HHT-α, the three-way agreement HHT / Dormand–Prince / exact on the default stage LSC, and O3
 //! (error-free start from rest with a torque ramp settles on the static solution).
 
-use epicyclic::model::{preset, ErrorsSpec, GearTrain, InitialState, TrainSpec};
+use epicyclic::model::{preset, ErrorsSpec, GearTrain, InitialState, MeshLawSpec, StiffnessModel, TrainSpec};
 use epicyclic::solve::{Method, NullObserver, SimConfig, Trajectory};
 use epicyclic::{sim_config, PeriodicRun, SimulationRun};
 
@@ -107,4 +107,35 @@ fn error_free_start_from_rest_settles_on_the_static_forces() {
     SimulationRun::new(train.clone(), sim_config(&train), &mut from_zero).expect("runs");
     assert_eq!(from_zero.times_s[0], 0.0);
     assert!(from_zero.mesh_forces_n[0].iter().all(|&f| f == 0.0), "{:?}", from_zero.mesh_forces_n[0]);
+}
+
+// Cross-path check of the HHT shortcut for a linear law with time-varying stiffness (one Newton
+// iteration per step, exact because the force is affine in the state): at the default torque every
+// mesh stays in contact (min Ω ≈ 0.59), where `ContactLoss` is the same force law but takes the
+// general path (Newton iterated to β Δt² ‖Δa‖ < 1e-12 m). The two runs must agree to the Newton
+// tolerance: 1e-12 m of deflection is 2e-2 N on a 2e10 N/m mesh, 5e-8 of F̄. The two paths start
+// from slightly different frozen-time states (the nonlinear one also balances the damping forces at
+// t = 0), so the comparison starts after 20 decay times (τ_max = 1.16 ms).
+#[test]
+fn one_iteration_hht_for_affine_forces_matches_converged_newton() {
+    let mut spec = paper();
+    spec.stage1.stiffness_model = StiffnessModel::ContactLine;
+    spec.stage2.stiffness_model = StiffnessModel::ContactLine;
+    spec.simulation.window_start_s = 0.025;
+    spec.simulation.window_end_s = Some(0.06);
+    let run = |spec: &TrainSpec| {
+        let train = spec.validate().expect("valid");
+        SimulationRun::new(train.clone(), sim_config(&train), &mut NullObserver).expect("runs")
+    };
+    let affine = run(&spec);
+    spec.stage1.law = MeshLawSpec::ContactLoss;
+    spec.stage2.law = MeshLawSpec::ContactLoss;
+    let newton = run(&spec);
+    assert!(newton.outcome.stats.newton_iterations > affine.outcome.stats.newton_iterations);
+    for (a, b) in affine.trajectory.mesh_forces_n.iter().zip(&newton.trajectory.mesh_forces_n) {
+        for (m, (fa, fb)) in a.iter().zip(b).enumerate() {
+            let nominal = affine.system.stages[affine.system.meshes[m].stage].nominal_force_n;
+            assert!((fa - fb).abs() < 5e-8 * nominal, "mesh {m}: {fa} vs {fb}");
+        }
+    }
 }

@@ -403,7 +403,10 @@ pub(crate) fn check_finite(
 }
 
 /// Initial (q, q̇) of §8.3: the frozen-time static solution K q = F0(0) − Σ k_m(0) e_m(0) g_m,
-/// K q̇ = −Σ k_m(0) ė_m(0) g_m (refined by Newton for nonlinear laws), or zero.
+/// K q̇ = −Σ k_m(0) ė_m(0) g_m, or zero. For nonlinear laws q is then refined by Newton on
+/// F0(0) = f(q, q̇₀, 0), which balances the full internal force including the damping forces at q̇₀;
+/// the linear path follows §8.3 literally and leaves them out. The two differ only in the initial
+/// transient, which decays within a few τ_max.
 fn initial_state(
     system: &System,
     initial: InitialState,
