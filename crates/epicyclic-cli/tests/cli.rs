@@ -1,18 +1,7 @@
 //! End-to-end tests of the `epicyclic` binary: what a user types and what they see.
 
-use std::process::{Command, Output};
-
-fn epicyclic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_epicyclic")).args(args).output().expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{epicyclic, stderr, stdout};
 
 #[test]
 fn default_run_prints_the_paper_stage_lsc_for_both_stages() {

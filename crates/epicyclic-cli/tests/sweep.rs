@@ -2,21 +2,11 @@
 //! 1 thread against 2, bad input, a directory of another sweep, failed points, Parquet, and the
 //! MODEL.md O21 pressure-angle study.
 
+mod common;
+use common::{epicyclic, stderr, stdout};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn epicyclic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_epicyclic")).args(args).output().expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A fresh, empty directory for one test.
 fn scratch(name: &str) -> PathBuf {

@@ -1,19 +1,8 @@
 //! End-to-end tests of `epicyclic verify`: the lumped model against the tooth-contact model.
 
+mod common;
+use common::{epicyclic, stderr, stdout};
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn epicyclic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_epicyclic")).args(args).output().expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("epicyclic-verify-{name}-{}", std::process::id()));

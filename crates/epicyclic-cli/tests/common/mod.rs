@@ -1,0 +1,19 @@
+//! Helpers shared by the end-to-end tests of the `epicyclic` binary.
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+/// Runs the binary built for these tests with `args`.
+pub fn epicyclic(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_epicyclic")).args(args).output().expect("the binary runs")
+}
+
+/// Standard output as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Standard error as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
