@@ -8,7 +8,7 @@ mod workspace;
 pub use workspace::LuWorkspace;
 
 use faer::linalg::solvers::Solve;
-use faer::{Mat, MatRef, Side};
+use faer::{MatRef, Side};
 
 /// A dense real matrix stored column-major (`data[i + j * rows]` is entry (i, j)).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -203,11 +203,6 @@ pub fn general_eigen(a: &Matrix) -> Option<GeneralEigen> {
         (0..n).map(|j| (0..n).map(|i| Complex { re: u[(i, j)].re, im: u[(i, j)].im }).collect()).collect();
     let finite = values.iter().chain(vectors.iter().flatten()).all(|z| z.re.is_finite() && z.im.is_finite());
     finite.then_some(GeneralEigen { values, vectors })
-}
-
-#[allow(dead_code)]
-fn to_mat(a: &Matrix) -> Mat<f64> {
-    Mat::from_fn(a.rows, a.cols, |i, j| a.get(i, j))
 }
 
 #[cfg(test)]

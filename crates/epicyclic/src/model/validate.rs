@@ -107,8 +107,16 @@ impl TrainSpec {
         let mut warnings = Vec::new();
         let b1 = positive("stage1.face_width_mm", self.stage1.face_width_mm, "mm")? * MM;
         let b2 = positive("stage2.face_width_mm", self.stage2.face_width_mm, "mm")? * MM;
-        let mesh1 = self.mesh_geometry("stage1", MeshKind::Internal, ring, p1, a1, b1, &mut warnings)?;
-        let mesh2 = self.mesh_geometry("stage2", MeshKind::External, p2, sun, a1, b2, &mut warnings)?;
+        let mesh1 = Self::checked_mesh(
+            "stage1",
+            MeshGeometry::new(MeshKind::Internal, ring, p1, a1, b1),
+            &mut warnings,
+        )?;
+        let mesh2 = Self::checked_mesh(
+            "stage2",
+            MeshGeometry::new(MeshKind::External, p2, sun, a1, b2),
+            &mut warnings,
+        )?;
         self.check_star_spacing(&star_angles_rad, a1, &p1, &p2)?;
         let stages = [
             self.stage_model("stage1", &self.stage1, mesh1, n)?,
@@ -227,18 +235,17 @@ impl TrainSpec {
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn mesh_geometry(
-        &self,
+    /// The §2.4 checks of one stage's mesh (`None`: no working pressure angle exists).
+    fn checked_mesh(
         stage: &str,
-        kind: MeshKind,
-        outer: Gear,
-        inner: Gear,
-        centre_distance_m: f64,
-        face_width_m: f64,
+        mesh: Option<MeshGeometry>,
         warnings: &mut Vec<String>,
     ) -> Result<MeshGeometry, ModelError> {
         let angle_path = format!("{stage}.drive_pressure_angle_deg");
+        let mesh = mesh.ok_or_else(|| {
+            invalid(&angle_path, "", "no working pressure angle exists at this centre distance")
+        })?;
+        let (kind, outer, inner) = (mesh.kind, mesh.outer, mesh.inner);
         let value = |flank: Flank| {
             let f = outer.form.normal_pressure_angle_rad(flank).to_degrees();
             match flank {
@@ -246,10 +253,6 @@ impl TrainSpec {
                 Flank::Coast => (format!("{stage}.coast_pressure_angle_deg"), format!("{f}°")),
             }
         };
-        let mesh =
-            MeshGeometry::new(kind, outer, inner, centre_distance_m, face_width_m).ok_or_else(|| {
-                invalid(&angle_path, "", "no working pressure angle exists at this centre distance")
-            })?;
         for (gear, name) in [outer, inner].into_iter().zip(gear_names(kind)) {
             match gear.tip_thickness_m() {
                 None => {
