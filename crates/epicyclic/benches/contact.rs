@@ -4,30 +4,14 @@
 //! contact model's 2e-5 s). A plain timing harness: `cargo bench --bench contact`. Set
 //! EPICYCLIC_BENCH_RUNS to change the repetitions (the median is reported).
 
+mod common;
+use common::time;
 use epicyclic::assembly::{assemble, Evaluator};
 use epicyclic::contact::{contact_sim_config, simulate, ContactEvaluator, ContactModel, QuasiStatic};
 use epicyclic::model::preset;
 use epicyclic::sim_config;
 use epicyclic::solve::{Method, NullObserver, RunStats};
 use std::hint::black_box;
-use std::time::Instant;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn time<F: FnMut()>(runs: usize, mut f: F) -> f64 {
-    median(
-        (0..runs)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64()
-            })
-            .collect(),
-    )
-}
 
 fn rhs_costs(runs: usize) -> (f64, f64) {
     let train = preset("adams-paper").and_then(|s| s.validate()).unwrap_or_else(|e| panic!("{e}"));

@@ -4,27 +4,11 @@
 //! need ten or more samples of a 15 s Dormand–Prince run): `cargo bench --bench integrators`.
 //! Set EPICYCLIC_BENCH_RUNS to change the repetitions (the median is reported).
 
+mod common;
+use common::time;
 use epicyclic::model::preset;
 use epicyclic::solve::{Method, NullObserver};
 use epicyclic::{sim_config, PeriodicRun, SimulationRun};
-use std::time::Instant;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn time<F: FnMut()>(runs: usize, mut f: F) -> f64 {
-    median(
-        (0..runs)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64()
-            })
-            .collect(),
-    )
-}
 
 fn main() {
     if std::env::args().any(|a| a == "--list") {

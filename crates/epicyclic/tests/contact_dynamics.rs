@@ -1,6 +1,7 @@
 //! Dynamic oracles of the tooth-contact model (CONTACT.md §8, §9): dynamics against quasi-statics
 //! (CO9c), the balances (CO11) and the ADAMS start-up of §9.3.
 
+mod common;
 use epicyclic::contact::{contact_sim_config, ContactEvaluator, ContactModel, ContactRun, QuasiStatic};
 use epicyclic::model::{preset, ErrorsSpec, InitialState, TrainSpec};
 use epicyclic::solve::{Flow, Method, Observer, Sample, SimConfig};
@@ -173,18 +174,7 @@ fn undamped_vibration_conserves_energy_when_the_weights_do_not_move() {
     let mut spec = preset("paper").expect("preset");
     spec.errors = ErrorsSpec::zero();
     spec.contact.weighting = epicyclic::model::SliceWeighting::Sharp;
-    spec.stage1.mesh_damping_ns_per_m = 0.0;
-    spec.stage2.mesh_damping_ns_per_m = 0.0;
-    for s in [
-        &mut spec.supports.ring,
-        &mut spec.supports.sun,
-        &mut spec.supports.small_star,
-        &mut spec.supports.large_star,
-    ] {
-        s.damping_ratio = 0.0;
-    }
-    spec.coupling.damping_ratio = 0.0;
-    spec.shafts.damping_ratio = 0.0;
+    common::remove_damping(&mut spec);
     let mut train = spec.validate().expect("valid");
     train.input_speed_rad_per_s = 0.0;
     let model = ContactModel::new(&train).expect("model");

@@ -3,6 +3,7 @@
 //! scheme for a linear system with constant load, so it is conserved to round-off; with errors,
 //! E(t) − E(0) = ∫ q̇ᵀ f_e dt with f_e = −Σ k e g (the work of the error excitation).
 
+mod common;
 use epicyclic::assembly::System;
 use epicyclic::model::{preset, ErrorsSpec, InitialState, TrainSpec};
 use epicyclic::solve::{simulate, Flow, Method, Observer, Sample, SimConfig};
@@ -12,18 +13,7 @@ fn undamped(errors: bool) -> TrainSpec {
     if !errors {
         spec.errors = ErrorsSpec::zero();
     }
-    spec.stage1.mesh_damping_ns_per_m = 0.0;
-    spec.stage2.mesh_damping_ns_per_m = 0.0;
-    for s in [
-        &mut spec.supports.ring,
-        &mut spec.supports.sun,
-        &mut spec.supports.small_star,
-        &mut spec.supports.large_star,
-    ] {
-        s.damping_ratio = 0.0;
-    }
-    spec.coupling.damping_ratio = 0.0;
-    spec.shafts.damping_ratio = 0.0;
+    common::remove_damping(&mut spec);
     spec
 }
 

@@ -45,3 +45,19 @@ pub fn lsc_of(system: &System, k: usize, forces: &[f64]) -> Vec<f64> {
     let total: f64 = idx.iter().map(|&m| forces[m]).sum();
     idx.iter().map(|&m| idx.len() as f64 * forces[m] / total).collect()
 }
+
+/// Sets every damper of the model to zero: mesh damping, support, coupling and shaft damping ratios.
+pub fn remove_damping(spec: &mut TrainSpec) {
+    spec.stage1.mesh_damping_ns_per_m = 0.0;
+    spec.stage2.mesh_damping_ns_per_m = 0.0;
+    for s in [
+        &mut spec.supports.ring,
+        &mut spec.supports.sun,
+        &mut spec.supports.small_star,
+        &mut spec.supports.large_star,
+    ] {
+        s.damping_ratio = 0.0;
+    }
+    spec.coupling.damping_ratio = 0.0;
+    spec.shafts.damping_ratio = 0.0;
+}
