@@ -138,7 +138,7 @@ def main():
             lsc = stage_lsc(sysd.stages, forces)
             diff = float(np.abs(forces - ref_forces).max())
             print(f"{'scipy ' + m:<24}{wall:>12.3f}{lsc[0]:>14.7f}{lsc[1]:>14.7f}{diff:>22.4g}"
-                  f"   ({sol.nfev} RHS; {wall / base:.1f}× epicyclic dopri5, {wall / results['hht'][1]:.0f}× epicyclic HHT)")
+                  f"   ({sol.nfev} RHS; {wall / base:.3g}× epicyclic dopri5, {wall / results['hht'][1]:.3g}× epicyclic HHT)")
 
 
 if __name__ == "__main__":
