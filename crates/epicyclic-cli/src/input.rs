@@ -71,6 +71,6 @@ pub fn show_model(args: &ModelArgs) -> Result<()> {
     let (spec, _) = args.load()?;
     let resolved = spec.resolved().map_err(|e| InputError(e.to_string()))?;
     let text = resolved.to_toml_string().context("writing the model as TOML")?;
-    print!("{text}");
+    crate::output::print_stdout(&text)?;
     Ok(())
 }

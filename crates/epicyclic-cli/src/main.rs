@@ -53,10 +53,9 @@ fn main() {
     let result = match cli.command {
         Command::Run(args) => run_cmd::run(&args),
         Command::Presets => {
-            for (name, description) in epicyclic::model::PRESETS {
-                println!("{name:<14} {description}");
-            }
-            Ok(())
+            let list: String =
+                epicyclic::model::PRESETS.iter().map(|(name, d)| format!("{name:<14} {d}\n")).collect();
+            output::print_stdout(&list)
         }
         Command::ShowModel(args) => input::show_model(&args),
         Command::Simulate(args) => simulate_cmd::run(&args),

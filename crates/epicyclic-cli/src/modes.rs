@@ -73,9 +73,10 @@ pub fn run(args: &ModesArgs) -> Result<()> {
         }
     }
     match args.format {
-        Format::Json => {
-            println!("{}", serde_json::to_string_pretty(&report).context("serialising the report")?)
-        }
+        Format::Json => crate::output::print_stdout(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&report).context("serialising the report")?
+        ))?,
         Format::Table => report.print_table(&mut std::io::stdout().lock())?,
     }
     Ok(())

@@ -206,6 +206,43 @@ pub fn write_time_series(path: &Path, system: &System, times: &[f64], forces: &[
     w.finish()
 }
 
+/// A sampled mesh-force history, for the time-history plots.
+pub struct History<'a> {
+    /// The system the forces belong to (stage layout).
+    pub system: &'a System,
+    /// Plot title prefix.
+    pub label: String,
+    /// Sample times [s].
+    pub times_s: &'a [f64],
+    /// Mesh forces per sample [N].
+    pub forces_n: &'a [Vec<f64>],
+}
+
+/// The common ending of `run` and `simulate`: `summary.json` (and, with `plot`, the time-history
+/// plots) into `dir`, then the summary on stdout as a table or JSON.
+pub fn finish(summary: &Summary, dir: Option<&Path>, plot: Option<History<'_>>, json: bool) -> Result<()> {
+    let text = summary.to_json()?;
+    if let Some(dir) = dir {
+        std::fs::write(dir.join("summary.json"), &text).context("writing summary.json")?;
+        if let Some(h) = plot {
+            crate::history_plot::write_time_histories(dir, h.system, &h.label, h.times_s, h.forces_n)?;
+        }
+    }
+    if json {
+        print_stdout(&format!("{text}\n"))?;
+    } else {
+        summary.print_table(&mut std::io::stdout().lock())?;
+    }
+    Ok(())
+}
+
+/// Writes `text` to stdout; a closed pipe (`epicyclic … | head`) is an error that `main` ends
+/// quietly, where `println!` would panic.
+pub fn print_stdout(text: &str) -> Result<()> {
+    std::io::stdout().lock().write_all(text.as_bytes())?;
+    Ok(())
+}
+
 /// Creates the output directory.
 pub fn ensure_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating output directory {}", dir.display()))

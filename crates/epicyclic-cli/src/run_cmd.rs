@@ -1,7 +1,7 @@
 //! `epicyclic run`: the exact periodic steady state of a linear model and its load sharing.
 
 use crate::input::ModelArgs;
-use crate::output::{ensure_dir, write_time_series, Summary};
+use crate::output::{ensure_dir, finish, write_time_series, History, Summary};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use epicyclic::{PeriodicRun, RunOptions};
@@ -51,21 +51,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
         write_time_series(&dir.join("timeseries.csv"), &run.system, &run.times_s, &run.mesh_forces_n)?;
-        std::fs::write(dir.join("summary.json"), summary.to_json()?).context("writing summary.json")?;
-        if args.plot {
-            let label = format!("{} (exact periodic)", args.model.label());
-            crate::history_plot::write_time_histories(
-                dir,
-                &run.system,
-                &label,
-                &run.times_s,
-                &run.mesh_forces_n,
-            )?;
-        }
     }
-    match args.format {
-        Format::Json => println!("{}", summary.to_json()?),
-        Format::Table => summary.print_table(&mut std::io::stdout().lock())?,
-    }
-    Ok(())
+    let plot = args.plot.then(|| History {
+        system: &run.system,
+        label: format!("{} (exact periodic)", args.model.label()),
+        times_s: &run.times_s,
+        forces_n: &run.mesh_forces_n,
+    });
+    finish(&summary, args.out.as_deref(), plot, args.format == Format::Json)
 }

@@ -3,7 +3,7 @@
 //! `--out DIR/timeseries.csv` while it runs.
 
 use crate::input::{InputError, ModelArgs};
-use crate::output::{ensure_dir, Summary, TimeSeriesWriter};
+use crate::output::{ensure_dir, finish, History, Summary, TimeSeriesWriter};
 use crate::run_cmd::Format;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
@@ -196,25 +196,13 @@ fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
         count,
     );
     summary.solver = Some(run.outcome);
-    if let Some(dir) = &args.out {
-        std::fs::write(dir.join("summary.json"), summary.to_json()?).context("writing summary.json")?;
-        if args.plot {
-            let label = format!("{} ({})", args.model.label(), summary.method);
-            let traj = &run.trajectory;
-            crate::history_plot::write_time_histories(
-                dir,
-                &run.system,
-                &label,
-                &traj.times_s,
-                &traj.mesh_forces_n,
-            )?;
-        }
-    }
-    match args.format {
-        Format::Json => println!("{}", summary.to_json()?),
-        Format::Table => summary.print_table(&mut std::io::stdout().lock())?,
-    }
-    Ok(())
+    let plot = args.plot.then(|| History {
+        system: &run.system,
+        label: format!("{} ({})", args.model.label(), summary.method),
+        times_s: &run.trajectory.times_s,
+        forces_n: &run.trajectory.mesh_forces_n,
+    });
+    finish(&summary, args.out.as_deref(), plot, args.format == Format::Json)
 }
 
 /// Progress bar on stderr, shown only once a run has taken more than a second.

@@ -92,8 +92,8 @@ pub fn run(args: &VerifyArgs) -> Result<()> {
         }
     }
     match args.format {
-        Format::Json => println!("{}", json(&v)?),
-        Format::Table => print!("{text}"),
+        Format::Json => crate::output::print_stdout(&format!("{}\n", json(&v)?))?,
+        Format::Table => crate::output::print_stdout(&text)?,
     }
     Ok(())
 }
