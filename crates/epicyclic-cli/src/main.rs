@@ -5,6 +5,13 @@
 mod export;
 mod history_plot;
 mod input;
+mod mc;
+mod mc_design;
+#[cfg(feature = "parquet")]
+mod mc_parquet;
+mod mc_plot;
+mod mc_report;
+mod mc_store;
 mod modes;
 mod output;
 mod paper;
@@ -46,6 +53,10 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
     ExportSystem(export::ExportArgs),
+    /// Tolerance Monte Carlo: the LSC distribution over built gearboxes, against K_γ.
+    Mc(mc::McArgs),
+    /// Inverse design: the loosest ISO 1328 class per gear kind meeting a target quantile.
+    McDesign(mc_design::DesignArgs),
 }
 
 fn main() {
@@ -64,6 +75,8 @@ fn main() {
         Command::Paper(args) => paper::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::ExportSystem(args) => export::run(&args),
+        Command::Mc(args) => mc::run(&args),
+        Command::McDesign(args) => mc_design::run(&args),
     };
     if let Err(err) = result {
         // `epicyclic run | head` closes the pipe early: that is not an error of ours

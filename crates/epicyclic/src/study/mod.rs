@@ -51,6 +51,7 @@
 
 mod axis;
 mod grid;
+pub mod monte_carlo;
 mod point;
 mod runner;
 mod table;
