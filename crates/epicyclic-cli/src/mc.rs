@@ -159,7 +159,10 @@ pub fn run(args: &McArgs) -> Result<()> {
     let records = match &args.out {
         Some(dir) => {
             let mut canonical = loaded.tolerances.clone();
+            // samples may grow on resume; seed and chunk size are manifest fields of their own
             canonical.monte_carlo.samples = 0;
+            canonical.monte_carlo.seed = 0;
+            canonical.monte_carlo.chunk_size = 0;
             let model_text = loaded.spec.resolved()?.to_toml_string()?;
             let tol_text = canonical.to_toml_string().map_err(|e| InputError(e.to_string()))?;
             let manifest = Manifest::new(model_text, tol_text, &mc, samples, args.records);
