@@ -229,32 +229,49 @@ impl<'a> SampleEvaluator<'a> {
             let band = h * h / 8.0 * curvature_bound(f, sum, stars);
             let r = |l: usize| stars * g[l] / self.sgrid[l];
             let (mut gmax, mut gmin) = (f64::NEG_INFINITY, f64::INFINITY);
-            let mut lmax = 0;
+            let (mut lmax, mut lmin) = (0, 0);
             for l in 0..nt {
                 let v = r(l);
                 if v > gmax {
                     (gmax, lmax) = (v, l);
                 }
-                gmin = gmin.min(v);
+                if v < gmin {
+                    (gmin, lmin) = (v, l);
+                }
             }
             let (mut vmax, mut tmax) = (gmax, lmax as f64 * h);
             let mut vmin = gmin;
             let (mut nmax, mut nmin) = (0, 0);
             // without harmonics every R_i is constant in θ: the grid value is exact
-            for l in (0..nt).filter(|_| !self.harmonics.is_empty()) {
-                let v = r(l);
-                let theta = l as f64 * h;
-                if v >= gmax - band {
-                    nmax += 1;
-                    let (rv, t) = refine(f, sum, stars, theta, h, 1.0, &mut self.cs);
-                    if rv > vmax {
-                        (vmax, tmax) = (rv, t);
-                    }
+            if !self.harmonics.is_empty() {
+                // refine the best grid points first: a candidate l whose value cannot beat the best
+                // refined value, R(θ_l) + band ≤ best, holds no better extremum within h/2 (the
+                // extremum's nearest grid point lies within the band of it), so it is skipped
+                let (rv, t) = refine(f, sum, stars, lmax as f64 * h, h, 1.0, &mut self.cs);
+                if rv > vmax {
+                    (vmax, tmax) = (rv, t);
                 }
-                if v <= gmin + band {
-                    nmin += 1;
-                    let (rv, _) = refine(f, sum, stars, theta, h, -1.0, &mut self.cs);
-                    vmin = vmin.min(-rv);
+                let (rv, _) = refine(f, sum, stars, lmin as f64 * h, h, -1.0, &mut self.cs);
+                vmin = vmin.min(-rv);
+                for l in 0..nt {
+                    let v = r(l);
+                    let theta = l as f64 * h;
+                    if v >= gmax - band {
+                        nmax += 1;
+                        if l != lmax && v + band > vmax {
+                            let (rv, t) = refine(f, sum, stars, theta, h, 1.0, &mut self.cs);
+                            if rv > vmax {
+                                (vmax, tmax) = (rv, t);
+                            }
+                        }
+                    }
+                    if v <= gmin + band {
+                        nmin += 1;
+                        if l != lmin && v - band < vmin {
+                            let (rv, _) = refine(f, sum, stars, theta, h, -1.0, &mut self.cs);
+                            vmin = vmin.min(-rv);
+                        }
+                    }
                 }
             }
             fallback |= nmax > CANDIDATE_LIMIT || nmin > CANDIDATE_LIMIT;
