@@ -4,7 +4,9 @@
 //! factorisations are the right tool. The backend is `faer`; its types stay inside this module so
 //! the public API of the library only shows [`Matrix`] and plain slices.
 
+mod lowrank;
 mod workspace;
+pub use lowrank::Woodbury;
 pub use workspace::LuWorkspace;
 
 use faer::linalg::solvers::Solve;

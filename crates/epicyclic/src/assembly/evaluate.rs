@@ -4,7 +4,7 @@
 //! once per time; the structural part uses the sparse element vectors. Nothing allocates after
 //! [`Evaluator::new`].
 
-use super::System;
+use super::{SparseVector, System};
 use crate::math::Matrix;
 use crate::mesh::MeshForce;
 
@@ -18,6 +18,10 @@ pub struct Evaluator<'a> {
     load_factor: f64,
     /// Force, ∂F/∂δ and ∂F/∂δ̇ of every mesh at the last [`Evaluator::internal_force`] call.
     pub forces: Vec<MeshForce>,
+    /// The mesh vectors g_m, contiguous (the columns of the low-rank tangent).
+    columns: Vec<SparseVector>,
+    /// Tangent weights of [`Evaluator::mesh_tangent`].
+    weights: Vec<f64>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -33,6 +37,8 @@ impl<'a> Evaluator<'a> {
             speed: vec![0.0; r],
             load_factor: 1.0,
             forces: vec![zero; system.meshes.len()],
+            columns: system.meshes.iter().map(|m| m.g.clone()).collect(),
+            weights: vec![0.0; system.meshes.len()],
         };
         ev.set_time(0.0);
         ev
@@ -114,5 +120,22 @@ impl<'a> Evaluator<'a> {
         for (mesh, f) in self.system.meshes.iter().zip(&self.forces) {
             mesh.g.add_outer(a * f.d_delta + b * f.d_rate, out);
         }
+    }
+
+    /// The mesh part of a K_T, C_T combination in low-rank form: the mesh vectors g_m and the
+    /// weights a ∂F_m/∂δ + b ∂F_m/∂δ̇ of the last [`Evaluator::internal_force`] call, so that
+    /// [`Evaluator::add_mesh_tangent`] adds Σ_m w_m g_m g_mᵀ.
+    pub fn mesh_tangent(&mut self, a: f64, b: f64) -> (&[SparseVector], &[f64]) {
+        for (w, f) in self.weights.iter_mut().zip(&self.forces) {
+            *w = a * f.d_delta + b * f.d_rate;
+        }
+        (&self.columns, &self.weights)
+    }
+}
+
+/// A sparse vector as the (index, value) pairs the low-rank solver reads.
+impl AsRef<[(usize, f64)]> for SparseVector {
+    fn as_ref(&self) -> &[(usize, f64)] {
+        &self.entries
     }
 }

@@ -23,7 +23,7 @@ use super::statics::QuasiStatic;
 use super::ContactError;
 use crate::analysis::{AnalysisError, LoadSharing};
 use crate::model::InitialState;
-use crate::solve::{Flow, Method, Observer, RunOutcome, SimConfig};
+use crate::solve::{Flow, Method, Observer, RunOutcome, SimConfig, TangentUpdate};
 
 /// Builds the samples the integrator hands to observers: drive-flank forces per mesh.
 pub(crate) struct ContactSampler<'a> {
@@ -48,6 +48,11 @@ impl<'a> ContactSampler<'a> {
         for (f, s) in self.forces.iter_mut().zip(self.ev.flanks.chunks(2)) {
             *f = s[0].force_n;
         }
+        self.emit_evaluated(t, q, v, observer)
+    }
+
+    /// Hands the sample with the drive-flank forces already in `forces` to `observer`.
+    fn emit_evaluated(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow {
         observer.observe(&crate::solve::Sample { t_s: t, q, v, mesh_forces_n: &self.forces })
     }
 
@@ -98,12 +103,25 @@ pub fn simulate_from(
     v0: &[f64],
     observer: &mut dyn Observer,
 ) -> Result<RunOutcome, ContactError> {
+    simulate_from_with(model, config, TangentUpdate::default(), (start_s, q0, v0), observer)
+}
+
+/// As [`simulate_from`] from (t₀, q₀, q̇₀) = `start`, with the way HHT-α solves with its Newton
+/// matrix chosen (the same results to round-off).
+pub fn simulate_from_with(
+    model: &ContactModel,
+    config: &SimConfig,
+    tangent: TangentUpdate,
+    start: (f64, &[f64], &[f64]),
+    observer: &mut dyn Observer,
+) -> Result<RunOutcome, ContactError> {
+    let (start_s, q0, v0) = start;
     let n = model.dof_count();
     if q0.len() != n || v0.len() != n {
         return Err(ContactError::Unsupported(format!("the initial state needs {n} coordinates and rates")));
     }
     let mut sampler = ContactSampler::new(model);
-    Ok(config.run_hht(ContactEvaluator::new(model), &mut sampler, start_s, q0, v0, observer)?)
+    Ok(config.run_hht(ContactEvaluator::new(model), tangent, &mut sampler, start_s, q0, v0, observer)?)
 }
 
 /// The integration request of the contact model for `model`'s settings: HHT-α with the
@@ -188,8 +206,17 @@ impl crate::solve::SecondOrder for ContactEvaluator<'_> {
         let m = self.model();
         (&m.stiffness_structural, &m.damping_structural)
     }
-    fn add_state_tangent(&self, a: f64, b: f64, out: &mut crate::math::Matrix) {
-        ContactEvaluator::add_state_tangent(self, a, b, out);
+    fn state_tangent(&mut self, a: f64, b: f64) -> crate::solve::LowRank<'_> {
+        let (columns, weights) = ContactEvaluator::state_tangent(self, a, b);
+        crate::solve::LowRank { columns, weights }
+    }
+    fn tangent_rank(&self) -> usize {
+        self.model().flanks.len()
+    }
+    fn output_forces(&self, out: &mut [f64]) {
+        for (f, s) in out.iter_mut().zip(self.flanks.chunks(2)) {
+            *f = s[0].force_n;
+        }
     }
     fn correction_m(&self, dq: &[f64]) -> f64 {
         ContactEvaluator::correction_m(self, dq)
@@ -208,6 +235,18 @@ impl crate::solve::SampleSource for ContactSampler<'_> {
         observer: &mut dyn crate::solve::Observer,
     ) -> crate::solve::Flow {
         ContactSampler::emit(self, t, q, v, observer)
+    }
+    fn forces_mut(&mut self) -> &mut [f64] {
+        &mut self.forces
+    }
+    fn emit_evaluated(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        observer: &mut dyn crate::solve::Observer,
+    ) -> crate::solve::Flow {
+        ContactSampler::emit_evaluated(self, t, q, v, observer)
     }
     fn dof_name(&self, i: usize) -> String {
         ContactSampler::dof_name(self, i)

@@ -14,6 +14,7 @@
 use super::line::{rot90, LineOfAction};
 use super::model::{ContactModel, MeshFlank};
 use super::slice::Candidate;
+use crate::assembly::SparseVector;
 use crate::math::Matrix;
 use crate::mesh::MeshForce;
 use crate::model::SliceWeighting;
@@ -91,6 +92,10 @@ pub struct ContactEvaluator<'a> {
     /// 2m + 1 coast of mesh m).
     pub flanks: Vec<FlankState>,
     work: Vec<f64>,
+    /// The flank gradients g as sparse columns of the low-rank tangent (8 entries each).
+    columns: Vec<SparseVector>,
+    /// Tangent weights of [`ContactEvaluator::state_tangent`].
+    weights: Vec<f64>,
 }
 
 impl<'a> ContactEvaluator<'a> {
@@ -105,6 +110,8 @@ impl<'a> ContactEvaluator<'a> {
             poses: vec![BodyPose::default(); model.bodies.len()],
             flanks: vec![FlankState::default(); model.flanks.len()],
             work: vec![0.0; n],
+            columns: vec![SparseVector { entries: vec![(0, 0.0); 8] }; model.flanks.len()],
+            weights: vec![0.0; model.flanks.len()],
         };
         ev.set_time(0.0);
         ev
@@ -178,8 +185,9 @@ impl<'a> ContactEvaluator<'a> {
         self.poses(q);
         for (k, flank) in m.flanks.iter().enumerate() {
             let state = evaluate_flank(flank, &self.poses, v, m.train.contact.weighting);
-            for (&dof, &g) in state.dofs.iter().zip(&state.gradient) {
+            for ((&dof, &g), e) in state.dofs.iter().zip(&state.gradient).zip(&mut self.columns[k].entries) {
                 out[dof] += state.force_n * g;
+                *e = (dof, g);
             }
             self.flanks[k] = state;
         }
@@ -190,6 +198,16 @@ impl<'a> ContactEvaluator<'a> {
         for f in &self.flanks {
             add_outer(f, a * f.d_force_d_gap + b * f.d_force_d_rate, out);
         }
+    }
+
+    /// The state tangent in low-rank form: the flank gradients g and the weights
+    /// a ∂F/∂δ_n + b ∂F/∂δ̇_n of the last evaluation (what [`ContactEvaluator::add_state_tangent`]
+    /// adds as Σ w g gᵀ).
+    pub fn state_tangent(&mut self, a: f64, b: f64) -> (&[SparseVector], &[f64]) {
+        for (w, f) in self.weights.iter_mut().zip(&self.flanks) {
+            *w = a * f.d_force_d_gap + b * f.d_force_d_rate;
+        }
+        (&self.columns, &self.weights)
     }
 
     /// `out += Σ k̃ g gᵀ` with the quasi-static Newton stiffness k̃ of each flank.

@@ -45,7 +45,9 @@ mod slice;
 mod statics;
 
 pub use compare::{refine_extremes, LumpedQuasiStatic};
-pub use dynamics::{contact_sim_config, initial_state, simulate, simulate_from, ContactRun};
+pub use dynamics::{
+    contact_sim_config, initial_state, simulate, simulate_from, simulate_from_with, ContactRun,
+};
 pub use evaluate::{BodyPose, ContactEvaluator, FlankState};
 pub use geometry::{FlankSide, ToothSet, CCW, CW};
 pub use law::ContactLaw;

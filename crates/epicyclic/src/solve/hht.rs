@@ -4,8 +4,14 @@
 //! ṽ = vₙ + Δt (1 − γ) aₙ; corrector q = q̃ + β Δt² a, v = ṽ + γ Δt a. Balance:
 //! M a + (1 + α) f(q, v, tₙ₊₁) − α f(qₙ, vₙ, tₙ) = (1 + α) F0(tₙ₊₁) − α F0(tₙ), solved by Newton on a
 //! with the Jacobian J = M + (1 + α)(γ Δt C_T + β Δt² K_T). A linear constant-stiffness system
-//! has a constant J: it is factorised once and each step is one solve. Nonlinear laws refactorise
-//! J at every iteration until β Δt² ‖Δa‖∞ < 10⁻¹² m. α = 0 is Newmark's average acceleration,
+//! has a constant J: it is factorised once and each step is one solve. Nonlinear laws iterate
+//! until β Δt² ‖Δa‖∞ < 10⁻¹² m. Their J = J₀ + G ΔW Gᵀ differs from a matrix J₀ factorised once
+//! per step size (structure plus reference mesh weights) by one rank-one term per mesh, so each
+//! iteration is solved by the Woodbury identity ([`Woodbury`]): one back-substitution and a
+//! meshes × meshes system, exact to round-off. J is refactorised only when that small system is
+//! ill-conditioned, or at every iteration on request ([`TangentUpdate::Refactorise`]). Models
+//! whose columns g move with the state (tooth contact: the line of action turns) recompute
+//! Z = J₀⁻¹ g for their active columns at each iteration. α = 0 is Newmark's average acceleration,
 //! which conserves energy for linear undamped systems; α < 0 damps unresolved stiff modes.
 //!
 //! The integrator is generic over a [`SecondOrder`] model, so the lumped model and the
@@ -13,12 +19,30 @@
 //! short event lasts ([`SecondOrder::step_limit_s`]); the step Δt is then cut into 2ᵏ equal
 //! sub-steps, as after a Newton failure.
 
-use super::integrate::{IntegrationError, RunStats, SecondOrder, Stepper};
-use crate::math::{LuWorkspace, Matrix};
+use super::integrate::{IntegrationError, RunStats, Stepper, TangentUpdate};
+use super::model::SecondOrder;
+use crate::math::{LuWorkspace, Matrix, Woodbury};
 
 const NEWTON_TOL_M: f64 = 1e-12;
 const NEWTON_MAX: u32 = 40;
 const MAX_PIECES: u32 = 256;
+/// Sub-step levels: Δt / 2ᵏ for k = 0 … log₂ MAX_PIECES.
+const LEVELS: usize = MAX_PIECES.trailing_zeros() as usize + 1;
+/// Largest 1-norm condition number of the Woodbury capacitance matrix accepted: the identity may
+/// lose that factor of accuracy, so 1e6 keeps ten significant digits; above it J is refactorised.
+const MAX_CAPACITANCE_CONDITION: f64 = 1e6;
+
+/// The Newton matrix of one step size h for a nonlinear model: J₀ = M + (1+α)(γ h C_s + β h² K_s)
+/// + Σ w_ref g gᵀ factorised, and Z = J₀⁻¹ G for fixed columns.
+struct Level {
+    ready: bool,
+    /// M + (1+α)(γ h C_s + β h² K_s).
+    base: Matrix,
+    /// Reference weights folded into J₀.
+    w_ref: Vec<f64>,
+    lu0: LuWorkspace,
+    woodbury: Woodbury,
+}
 
 pub(crate) struct Hht<M: SecondOrder> {
     ev: M,
@@ -42,8 +66,15 @@ pub(crate) struct Hht<M: SecondOrder> {
     /// Internal force f and loads F0 at the current time.
     f_n: Vec<f64>,
     load_n: Vec<f64>,
-    base: Matrix,
+    tangent: TangentUpdate,
+    /// Nonlinear models: the Newton matrices per sub-step level (allocated up front, factorised
+    /// on first use).
+    levels: Vec<Level>,
+    /// Weight changes ΔW = W − W_ref of the current iteration.
+    dw: Vec<f64>,
+    /// The dense Newton matrix (refactorising path and fallback).
     jac: Matrix,
+    /// LU of the constant J (linear model) or of `jac`.
     lu: LuWorkspace,
     q_tilde: Vec<f64>,
     v_tilde: Vec<f64>,
@@ -53,39 +84,51 @@ pub(crate) struct Hht<M: SecondOrder> {
 }
 
 impl<M: SecondOrder> Hht<M> {
-    /// HHT-α on `model` with step `dt` from (q₀, v₀) at time `t_start`.
+    /// HHT-α on `model` with (Δt, α) = `step` from (q₀, v₀) at time `t_start`.
     pub(crate) fn new(
         mut ev: M,
-        dt: f64,
-        alpha: f64,
+        step: (f64, f64),
+        tangent: TangentUpdate,
         t_start: f64,
         q0: &[f64],
         v0: &[f64],
         stats: &mut RunStats,
     ) -> Result<Self, IntegrationError> {
+        let (dt, alpha) = step;
         let n = ev.dof_count();
         let beta = (1.0 - alpha).powi(2) / 4.0;
         let gamma = 0.5 - alpha;
-        // base = M + (1+α)(γΔt C_s + βΔt² K_s); for a linear system the meshes go in once
-        let mut base = Matrix::zeros(n, n);
-        let (kc, cc) = ((1.0 + alpha) * beta * dt * dt, (1.0 + alpha) * gamma * dt);
         let linear = ev.linear_matrices().is_some();
         let affine = ev.affine_in_state();
-        let (ks, cs) = ev.linear_matrices().unwrap_or_else(|| ev.structural_matrices());
-        let mass = ev.mass();
-        for j in 0..n {
-            for (i, &mi) in mass.iter().enumerate() {
-                let m = if i == j { mi } else { 0.0 };
-                base.set(i, j, m + kc * ks.get(i, j) + cc * cs.get(i, j));
-            }
-        }
         let mut lu = LuWorkspace::new(n);
-        if linear {
+        let mut jac = Matrix::zeros(n, n);
+        let mut levels = Vec::new();
+        if let Some((k, c)) = ev.linear_matrices() {
+            // the meshes go in once: J = M + (1+α)(γΔt C + βΔt² K)
+            iteration_base(
+                ev.mass(),
+                k,
+                c,
+                ((1.0 + alpha) * beta * dt * dt, (1.0 + alpha) * gamma * dt),
+                &mut jac,
+            );
             stats.factorizations += 1;
-            if !lu.factor(&base) {
+            if !lu.factor(&jac) {
                 return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t_start });
             }
+        } else {
+            let m = ev.tangent_rank();
+            levels = (0..LEVELS)
+                .map(|_| Level {
+                    ready: false,
+                    base: Matrix::zeros(n, n),
+                    w_ref: vec![0.0; m],
+                    lu0: LuWorkspace::new(n),
+                    woodbury: Woodbury::new(n, m),
+                })
+                .collect();
         }
+        let dw = vec![0.0; ev.tangent_rank()];
         // a₀ = M⁻¹ (F0(t₀) − f(q₀, v₀, t₀))
         let mut f_n = vec![0.0; n];
         let mut load_n = vec![0.0; n];
@@ -115,8 +158,10 @@ impl<M: SecondOrder> Hht<M> {
             load_prev: load_n.clone(),
             f_n,
             load_n,
-            jac: base.clone(),
-            base,
+            tangent,
+            levels,
+            dw,
+            jac,
             lu,
             q_tilde: vec![0.0; n],
             v_tilde: vec![0.0; n],
@@ -126,8 +171,89 @@ impl<M: SecondOrder> Hht<M> {
         })
     }
 
-    /// Advances the current state by h to time t1 (Newton on the acceleration).
-    fn advance(&mut self, t1: f64, h: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
+    /// (1+α) β h² and (1+α) γ h: the factors of K and C in the Newton matrix for step h.
+    fn factors(&self, h: f64) -> (f64, f64) {
+        ((1.0 + self.alpha) * self.beta * h * h, (1.0 + self.alpha) * self.gamma * h)
+    }
+
+    /// Builds and factorises J₀ of sub-step level `k` (h = Δt / 2ᵏ) on first use, with Z = J₀⁻¹ G
+    /// when the columns are fixed.
+    fn prepare_level(&mut self, k: usize, t: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
+        if self.levels[k].ready {
+            return Ok(());
+        }
+        let (kc, cc) = self.factors(self.dt / f64::from(1_u32 << k));
+        let fixed = self.ev.fixed_columns();
+        let level = &mut self.levels[k];
+        let (ks, cs) = self.ev.structural_matrices();
+        iteration_base(self.ev.mass(), ks, cs, (kc, cc), &mut level.base);
+        if self.tangent == TangentUpdate::Refactorise {
+            level.ready = true;
+            return Ok(());
+        }
+        self.jac.copy_from(&level.base);
+        if fixed {
+            self.ev.reference_weights(kc, cc, &mut level.w_ref);
+            let lr = self.ev.state_tangent(kc, cc);
+            super::model::LowRank { columns: lr.columns, weights: &level.w_ref }.add_to(&mut self.jac);
+        }
+        stats.factorizations += 1;
+        if !level.lu0.factor(&self.jac) {
+            return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t });
+        }
+        if fixed {
+            let lr = self.ev.state_tangent(kc, cc);
+            for (j, g) in lr.columns.iter().enumerate() {
+                level.woodbury.set_column(&mut level.lu0, j, &g.entries);
+            }
+            level.woodbury.set_products(lr.columns, |_| true);
+        }
+        level.ready = true;
+        Ok(())
+    }
+
+    /// Solves J x = r in place (`self.r`) for the nonlinear Newton matrix of level `k` at the
+    /// state of the last internal-force call: Woodbury on J₀, or refactorising J.
+    fn solve_newton(&mut self, k: usize, t: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
+        self.prepare_level(k, t, stats)?;
+        let (kc, cc) = self.factors(self.dt / f64::from(1_u32 << k));
+        let fixed = self.ev.fixed_columns();
+        let level = &mut self.levels[k];
+        let lr = self.ev.state_tangent(kc, cc);
+        if self.tangent == TangentUpdate::LowRank {
+            for ((d, &w), &w0) in self.dw.iter_mut().zip(lr.weights).zip(&level.w_ref) {
+                *d = w - w0;
+            }
+            let wb = &mut level.woodbury;
+            if !fixed {
+                for (j, g) in lr.columns.iter().enumerate() {
+                    if self.dw[j] != 0.0 {
+                        wb.set_column(&mut level.lu0, j, &g.entries);
+                    }
+                }
+                let dw = &self.dw;
+                wb.set_products(lr.columns, |j| dw[j] != 0.0);
+            }
+            let solved =
+                wb.solve(&mut level.lu0, lr.columns, &self.dw, MAX_CAPACITANCE_CONDITION, &mut self.r);
+            if solved.is_some() {
+                stats.low_rank_updates += 1;
+                return Ok(());
+            }
+        }
+        self.jac.copy_from(&level.base);
+        lr.add_to(&mut self.jac);
+        stats.factorizations += 1;
+        if !self.lu.factor(&self.jac) {
+            return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t });
+        }
+        self.lu.solve_in_place(&mut self.r);
+        Ok(())
+    }
+
+    /// Advances the current state by h = Δt / 2ᵏ to time t1 (Newton on the acceleration).
+    fn advance(&mut self, t1: f64, k: usize, stats: &mut RunStats) -> Result<(), IntegrationError> {
+        let h = self.dt / f64::from(1_u32 << k);
         let (beta, gamma) = (self.beta, self.gamma);
         for i in 0..self.q.len() {
             self.q_tilde[i] = self.q[i] + h * self.v[i] + h * h * (0.5 - beta) * self.a[i];
@@ -141,18 +267,12 @@ impl<M: SecondOrder> Hht<M> {
             self.residual(&a1, h, stats);
             iterations += 1;
             stats.newton_iterations += 1;
-            if !self.linear {
-                self.jac.copy_from(&self.base);
-                self.add_scaled_mass_and_structure(h);
-                let (kc, cc) = ((1.0 + self.alpha) * beta * h * h, (1.0 + self.alpha) * gamma * h);
-                self.ev.add_state_tangent(kc, cc, &mut self.jac);
-                stats.factorizations += 1;
-                if !self.lu.factor(&self.jac) {
-                    break Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t1 });
-                }
-            }
             self.r.iter_mut().for_each(|x| *x = -*x);
-            self.lu.solve_in_place(&mut self.r);
+            if self.linear {
+                self.lu.solve_in_place(&mut self.r);
+            } else if let Err(e) = self.solve_newton(k, t1, stats) {
+                break Err(e);
+            }
             for (ai, di) in a1.iter_mut().zip(&self.r) {
                 *ai += di;
             }
@@ -176,26 +296,6 @@ impl<M: SecondOrder> Hht<M> {
         }
         self.a = a1;
         outcome
-    }
-
-    /// For a nonlinear system `base` holds M only when sub-stepping changes h; adds the
-    /// structural part (1+α)(γ h C_s + β h² K_s) for the step h.
-    fn add_scaled_mass_and_structure(&mut self, h: f64) {
-        if h == self.dt {
-            return;
-        }
-        let (ks_m, cs_m) = self.ev.structural_matrices();
-        let n = self.q.len();
-        let al = 1.0 + self.alpha;
-        let (kc, cc) = (al * self.beta * h * h, al * self.gamma * h);
-        let (kd, cd) = (al * self.beta * self.dt * self.dt, al * self.gamma * self.dt);
-        for j in 0..n {
-            for i in 0..n {
-                let ks = ks_m.get(i, j);
-                let cs = cs_m.get(i, j);
-                self.jac.add(i, j, (kc - kd) * ks + (cc - cd) * cs);
-            }
-        }
     }
 
     /// r = M a + (1+α) f(q(a), v(a), t₁) − α fₙ − (1+α) F0(t₁) + α F0ₙ, with q, v from the corrector.
@@ -225,6 +325,13 @@ impl<M: SecondOrder> Stepper for Hht<M> {
         (&self.q, &self.v)
     }
 
+    /// The last internal-force call of a step is at its final state (the residual that also
+    /// gives f for the next step), so the model's mesh forces are those of the current state.
+    fn evaluated_forces(&self, out: &mut [f64]) -> bool {
+        self.ev.output_forces(out);
+        true
+    }
+
     /// One step of Δt. When Newton's method fails on a non-smooth law (contact onset or loss inside
     /// the step), the step is retried as 2, 4, … up to 256 equal sub-steps from the same start.
     fn step(&mut self, _t_limit: f64, stats: &mut RunStats) -> Result<(), IntegrationError> {
@@ -242,9 +349,10 @@ impl<M: SecondOrder> Stepper for Hht<M> {
         };
         loop {
             let h = self.dt / f64::from(pieces);
+            let level = pieces.trailing_zeros() as usize;
             let mut result = Ok(());
             for k in 0..pieces {
-                result = self.advance(t0 + f64::from(k + 1) * h, h, stats);
+                result = self.advance(t0 + f64::from(k + 1) * h, level, stats);
                 if result.is_err() {
                     break;
                 }
@@ -283,6 +391,16 @@ impl<M: SecondOrder> Stepper for Hht<M> {
         for i in 0..q.len() {
             q[i] = h00 * self.q_prev[i] + h10 * h * self.v_prev[i] + h01 * self.q[i] + h11 * h * self.v[i];
             v[i] = h00 * self.v_prev[i] + h10 * h * self.a_prev[i] + h01 * self.v[i] + h11 * h * self.a[i];
+        }
+    }
+}
+
+/// out = M + kc K + cc C (M diagonal).
+fn iteration_base(mass: &[f64], k: &Matrix, c: &Matrix, (kc, cc): (f64, f64), out: &mut Matrix) {
+    for j in 0..mass.len() {
+        for (i, &mi) in mass.iter().enumerate() {
+            let m = if i == j { mi } else { 0.0 };
+            out.set(i, j, m + kc * k.get(i, j) + cc * c.get(i, j));
         }
     }
 }

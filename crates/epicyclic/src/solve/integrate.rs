@@ -3,6 +3,7 @@
 
 use super::dopri::DormandPrince;
 use super::hht::Hht;
+use super::model::SecondOrder;
 use super::observer::{Flow, Observer, Sample};
 use crate::assembly::{Evaluator, System};
 use crate::math::{LuWorkspace, Matrix};
@@ -68,6 +69,9 @@ pub struct RunStats {
     pub rhs_evaluations: u64,
     /// Matrix factorisations.
     pub factorizations: u64,
+    /// Newton iterations solved by a low-rank (Woodbury) update of a factorised matrix instead of
+    /// a factorisation.
+    pub low_rank_updates: u64,
     /// Newton iterations (implicit methods).
     pub newton_iterations: u64,
     /// Samples handed to the observer.
@@ -85,6 +89,18 @@ pub struct RunOutcome {
     pub stop: StopReason,
     /// Statistics.
     pub stats: RunStats,
+}
+
+/// How an implicit integrator solves with the Newton matrix of a nonlinear model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub enum TangentUpdate {
+    /// Factorise the matrix with reference mesh stiffnesses once per step size and solve each
+    /// iteration by the Woodbury identity (exact to round-off); refactorise only when the small
+    /// meshes × meshes system is ill-conditioned.
+    #[default]
+    LowRank,
+    /// Refactorise the full matrix at every Newton iteration (the reference path).
+    Refactorise,
 }
 
 /// Failures of a time integration.
@@ -131,83 +147,15 @@ pub enum IntegrationError {
     BadConfig(String),
 }
 
-/// A second-order model `M q̈ = F0(t) − f(q, q̇, t)` with a diagonal mass matrix, as the implicit
-/// integrator sees it. The lumped [`Evaluator`] and the tooth-contact model's evaluator both
-/// implement it, so HHT-α is written once. `f` is the internal force (springs, dampers, mesh or
-/// contact forces) and `F0` the applied loads. The tangent of `f` splits into a constant
-/// structural part and a state-dependent part from the last [`SecondOrder::internal_force`] call.
-pub(crate) trait SecondOrder {
-    /// Number of coordinates n.
-    fn dof_count(&self) -> usize;
-    /// Diagonal of M (kg, or kg·m² for angle coordinates).
-    fn mass(&self) -> &[f64];
-    /// Sets the time of the next evaluations [s].
-    fn set_time(&mut self, t: f64);
-    /// `out = f(q, q̇, t)` at the current time; remembers what the tangent needs.
-    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]);
-    /// `out = F0(t)` at the current time.
-    fn loads(&self, out: &mut [f64]);
-    /// (K, C) when f is linear with constant coefficients (the iteration matrix is then constant).
-    fn linear_matrices(&self) -> Option<(&Matrix, &Matrix)>;
-    /// The constant structural part (K_s, C_s) of the tangent.
-    fn structural_matrices(&self) -> (&Matrix, &Matrix);
-    /// `out += a K_state + b C_state`: the state-dependent tangent of the last internal-force call.
-    fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix);
-    /// True when f is affine in (q, q̇) at every fixed time (coefficients may vary with time, as a
-    /// linear mesh law with time-varying stiffness): one Newton iteration with the tangent at that
-    /// time is then exact, and the convergence check is skipped.
-    fn affine_in_state(&self) -> bool {
-        false
-    }
-    /// Size of a displacement correction [m] (angle coordinates times their radius).
-    fn correction_m(&self, dq: &[f64]) -> f64 {
-        dq.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
-    }
-    /// Largest step the model currently allows [s] (for example while a short impact lasts).
-    fn step_limit_s(&self) -> Option<f64> {
-        None
-    }
-}
-
-impl SecondOrder for Evaluator<'_> {
-    fn dof_count(&self) -> usize {
-        self.system().dof_count()
-    }
-    fn mass(&self) -> &[f64] {
-        &self.system().mass
-    }
-    fn set_time(&mut self, t: f64) {
-        Evaluator::set_time(self, t);
-    }
-    fn internal_force(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        Evaluator::internal_force(self, q, v, out);
-    }
-    fn loads(&self, out: &mut [f64]) {
-        Evaluator::loads(self, out);
-    }
-    fn linear_matrices(&self) -> Option<(&Matrix, &Matrix)> {
-        let s = self.system();
-        s.meshes.iter().all(|m| m.is_linear_time_invariant()).then_some((&s.stiffness, &s.damping))
-    }
-    fn structural_matrices(&self) -> (&Matrix, &Matrix) {
-        let s = self.system();
-        (&s.stiffness_structural, &s.damping_structural)
-    }
-    fn add_state_tangent(&self, a: f64, b: f64, out: &mut Matrix) {
-        self.add_mesh_tangent(a, b, out);
-    }
-    fn affine_in_state(&self) -> bool {
-        self.system().meshes.iter().all(|m| m.law.is_linear())
-    }
-}
-
 impl SimConfig {
     /// HHT-α (the configured Δt and α) on another second-order model, from (q₀, v₀) at
     /// `t_start` to `t_end_s`, with samples built by `source` at t_start + k Δt_out. The entry of
     /// the tooth-contact model into the shared integrator.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run_hht<M: SecondOrder>(
         &self,
         model: M,
+        tangent: TangentUpdate,
         source: &mut dyn SampleSource,
         t_start: f64,
         q0: &[f64],
@@ -226,7 +174,7 @@ impl SimConfig {
         }
         let start = Instant::now();
         let mut stats = RunStats::default();
-        let mut stepper = Hht::new(model, dt_s, alpha, t_start, q0, v0, &mut stats)?;
+        let mut stepper = Hht::new(model, (dt_s, alpha), tangent, t_start, q0, v0, &mut stats)?;
         let stop = drive(&mut stepper, source, self, t_start, observer, &mut stats);
         stats.wall_time_s = start.elapsed().as_secs_f64();
         stop.map(|stop| RunOutcome { stop, stats })
@@ -237,6 +185,11 @@ impl SimConfig {
 pub(crate) trait SampleSource {
     /// Builds the sample at time t from (q, q̇) and hands it to `observer`.
     fn emit(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow;
+    /// The buffer of per-mesh forces that [`SampleSource::emit_evaluated`] hands on.
+    fn forces_mut(&mut self) -> &mut [f64];
+    /// Hands the sample at t with the mesh forces already in [`SampleSource::forces_mut`] (the
+    /// stepper's own evaluation at this state): nothing is evaluated again.
+    fn emit_evaluated(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow;
     /// Name of coordinate i, for error messages.
     fn dof_name(&self, i: usize) -> String;
 }
@@ -251,12 +204,29 @@ pub(crate) trait Stepper {
     fn dense(&self, t: f64, q: &mut [f64], v: &mut [f64]);
     /// Current state.
     fn state(&self) -> (&[f64], &[f64]);
+    /// Writes the per-mesh output forces of the stepper's own evaluation at the current state into
+    /// `out` and returns true, or returns false when it holds none.
+    fn evaluated_forces(&self, out: &mut [f64]) -> bool {
+        let _ = out;
+        false
+    }
 }
 
 /// Integrates `system` from t = 0 to `config.t_end_s`, handing each output sample to `observer`.
 pub fn simulate(
     system: &System,
     config: &SimConfig,
+    observer: &mut dyn Observer,
+) -> Result<RunOutcome, IntegrationError> {
+    simulate_with(system, config, TangentUpdate::default(), observer)
+}
+
+/// As [`simulate`], with the way HHT-α solves with its Newton matrix chosen (both ways give the
+/// same results to round-off; [`TangentUpdate::Refactorise`] is the reference path).
+pub fn simulate_with(
+    system: &System,
+    config: &SimConfig,
+    tangent: TangentUpdate,
     observer: &mut dyn Observer,
 ) -> Result<RunOutcome, IntegrationError> {
     check(config)?;
@@ -266,7 +236,8 @@ pub fn simulate(
     let mut source = LumpedOutput::new(system);
     let outcome = match config.method {
         Method::Hht { dt_s, alpha } => {
-            let mut s = Hht::new(Evaluator::new(system), dt_s, alpha, 0.0, &q0, &v0, &mut stats)?;
+            let ev = Evaluator::new(system);
+            let mut s = Hht::new(ev, (dt_s, alpha), tangent, 0.0, &q0, &v0, &mut stats)?;
             drive(&mut s, &mut source, config, 0.0, observer, &mut stats)
         }
         Method::DormandPrince { rtol, atol, fixed_step_s, max_step_s } => {
@@ -329,15 +300,21 @@ pub(crate) fn drive(
     loop {
         while next(k) <= stepper.time() * (1.0 + 1e-14) && next(k) <= t_end * (1.0 + 1e-14) {
             let t = next(k);
-            if (t - stepper.time()).abs() <= 1e-14 * t.abs().max(1.0) {
+            let flow = if (t - stepper.time()).abs() <= 1e-14 * t.abs().max(1.0) {
                 let (qs, vs) = stepper.state();
                 q.copy_from_slice(qs);
                 v.copy_from_slice(vs);
+                if stepper.evaluated_forces(source.forces_mut()) {
+                    source.emit_evaluated(t, &q, &v, observer)
+                } else {
+                    source.emit(t, &q, &v, observer)
+                }
             } else {
                 stepper.dense(t, &mut q, &mut v);
-            }
+                source.emit(t, &q, &v, observer)
+            };
             stats.samples += 1;
-            if source.emit(t, &q, &v, observer) == Flow::Stop {
+            if flow == Flow::Stop {
                 stats.t_final_s = stepper.time();
                 return Ok(StopReason::ObserverStopped);
             }
@@ -378,6 +355,14 @@ impl SampleSource for LumpedOutput<'_> {
         for (f, mf) in self.f.iter_mut().zip(&self.ev.forces) {
             *f = mf.force_n;
         }
+        observer.observe(&Sample { t_s: t, q, v, mesh_forces_n: &self.f })
+    }
+
+    fn forces_mut(&mut self) -> &mut [f64] {
+        &mut self.f
+    }
+
+    fn emit_evaluated(&mut self, t: f64, q: &[f64], v: &[f64], observer: &mut dyn Observer) -> Flow {
         observer.observe(&Sample { t_s: t, q, v, mesh_forces_n: &self.f })
     }
 

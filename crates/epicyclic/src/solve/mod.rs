@@ -5,12 +5,17 @@
 mod dopri;
 mod hht;
 mod integrate;
+mod model;
 mod observer;
 mod periodic;
 mod statics;
 
-pub use integrate::{simulate, IntegrationError, Method, RunOutcome, RunStats, SimConfig, StopReason};
-pub(crate) use integrate::{SampleSource, SecondOrder};
+pub(crate) use integrate::SampleSource;
+pub use integrate::{
+    simulate, simulate_with, IntegrationError, Method, RunOutcome, RunStats, SimConfig, StopReason,
+    TangentUpdate,
+};
+pub(crate) use model::{LowRank, SecondOrder};
 pub use observer::{Decimate, Flow, NullObserver, Observer, Sample, Trajectory};
 pub use periodic::{HarmonicResponse, PeriodicSolution};
 pub use statics::StaticSolution;
