@@ -1,16 +1,20 @@
 //! Cost of the tooth-contact model (CONTACT.md §6.6): one right-hand-side evaluation and 0.5 s of
 //! simulated time of the ADAMS case (`adams-paper`: ramps from rest, IMPACT law, HHT Δt = 2e-5 s),
 //! side by side with the lumped model of the same case (HHT at the preset's Δt = 1e-5 s and at the
-//! contact model's 2e-5 s). A plain timing harness: `cargo bench --bench contact`. Set
+//! contact model's 2e-5 s). The contact run is timed twice, refactorising the Newton matrix at every
+//! iteration and with Woodbury updates of the structural matrix (the flank gradients move with
+//! the state, so each iteration recomputes J₀⁻¹ g for the loaded flanks). A plain timing harness: `cargo bench --bench contact`. Set
 //! EPICYCLIC_BENCH_RUNS to change the repetitions (the median is reported).
 
 mod common;
 use common::time;
 use epicyclic::assembly::{assemble, Evaluator};
-use epicyclic::contact::{contact_sim_config, simulate, ContactEvaluator, ContactModel, QuasiStatic};
+use epicyclic::contact::{
+    contact_sim_config, initial_state, simulate_from_with, ContactEvaluator, ContactModel, QuasiStatic,
+};
 use epicyclic::model::preset;
 use epicyclic::sim_config;
-use epicyclic::solve::{Method, NullObserver, RunStats};
+use epicyclic::solve::{Method, NullObserver, RunStats, TangentUpdate};
 use std::hint::black_box;
 
 fn rhs_costs(runs: usize) -> (f64, f64) {
@@ -42,7 +46,7 @@ fn rhs_costs(runs: usize) -> (f64, f64) {
 
 fn print_run(label: &str, wall: f64, s: &RunStats, baseline: f64) {
     println!(
-        "  {label:<34} {:>9.1} ms  {:>6.1}×  ({} steps, {:.2} Newton/step, {} RHS, {:.1} µs/step)",
+        "  {label:<36} {:>9.1} ms  {:>6.1}×  ({} steps, {:.2} Newton/step, {} RHS, {:.1} µs/step)",
         wall * 1e3,
         wall / baseline,
         s.accepted_steps,
@@ -69,10 +73,18 @@ fn main() {
     let train = preset("adams-paper").and_then(|s| s.validate()).unwrap_or_else(|e| panic!("{e}"));
     let model = ContactModel::new(&train).unwrap_or_else(|e| panic!("{e}"));
     let cfg = contact_sim_config(&model);
-    let mut stats_c = RunStats::default();
-    let contact = time(runs, || {
-        stats_c = simulate(&model, &cfg, 0.0, &mut NullObserver).unwrap_or_else(|e| panic!("{e}")).stats;
-    });
+    let (q0, v0) = initial_state(&model, cfg.initial, 0.0).unwrap_or_else(|e| panic!("{e}"));
+    let contact_run = |tangent| {
+        let mut stats = RunStats::default();
+        let wall = time(runs, || {
+            stats = simulate_from_with(&model, &cfg, tangent, (0.0, &q0, &v0), &mut NullObserver)
+                .unwrap_or_else(|e| panic!("{e}"))
+                .stats;
+        });
+        (wall, stats)
+    };
+    let (contact_dense, stats_cd) = contact_run(TangentUpdate::Refactorise);
+    let (contact, stats_c) = contact_run(TangentUpdate::LowRank);
     let system = assemble(&train).unwrap_or_else(|e| panic!("{e}"));
     let lumped_cfg = sim_config(&train);
     let mut stats_l = RunStats::default();
@@ -92,6 +104,14 @@ fn main() {
     println!("0.5 s of simulated time, adams-paper from rest (median wall time of {runs}):");
     print_run("lumped HHT Δt = 1e-5 s (preset)", lumped, &stats_l, lumped);
     print_run("lumped HHT Δt = 2e-5 s", lumped2, &stats_l2, lumped);
-    print_run("contact model HHT Δt = 2e-5 s", contact, &stats_c, lumped);
+    print_run("contact HHT 2e-5 s, refactorising", contact_dense, &stats_cd, lumped);
+    print_run("contact HHT 2e-5 s, Woodbury", contact, &stats_c, lumped);
+    println!(
+        "  contact Woodbury / refactorising: {:.2} ({} vs {} factorisations, {} low-rank updates)",
+        contact / contact_dense,
+        stats_c.factorizations,
+        stats_cd.factorizations,
+        stats_c.low_rank_updates
+    );
     println!("  contact / lumped at the same Δt: {:.1}×", contact / lumped2);
 }

@@ -6,7 +6,7 @@
 
 use super::{SparseVector, System};
 use crate::math::Matrix;
-use crate::mesh::MeshForce;
+use crate::mesh::{MeshForce, MeshLaw};
 
 /// Reusable evaluator of one system.
 pub struct Evaluator<'a> {
@@ -22,6 +22,13 @@ pub struct Evaluator<'a> {
     columns: Vec<SparseVector>,
     /// Tangent weights of [`Evaluator::mesh_tangent`].
     weights: Vec<f64>,
+    /// Error (e, ė) and stiffness factor k/k̄ of every mesh at the current time (they depend on the
+    /// time only, so [`Evaluator::set_time`] computes them once for all evaluations at that time).
+    at_time: Vec<(f64, f64, f64)>,
+    /// Affine piece of every mesh law at the last evaluation ([`Evaluator::affine_segments`]).
+    segments: Vec<u8>,
+    /// Every law is piecewise affine in (δ, δ̇) (no IMPACT law).
+    piecewise_affine: bool,
 }
 
 impl<'a> Evaluator<'a> {
@@ -39,6 +46,9 @@ impl<'a> Evaluator<'a> {
             forces: vec![zero; system.meshes.len()],
             columns: system.meshes.iter().map(|m| m.g.clone()).collect(),
             weights: vec![0.0; system.meshes.len()],
+            at_time: vec![(0.0, 0.0, 1.0); system.meshes.len()],
+            segments: vec![0; system.meshes.len()],
+            piecewise_affine: system.meshes.iter().all(|m| !matches!(m.law, MeshLaw::Impact { .. })),
         };
         ev.set_time(0.0);
         ev
@@ -62,6 +72,10 @@ impl<'a> Evaluator<'a> {
             self.cos[r] = c;
         }
         self.load_factor = d.torque_factor(t);
+        for m in 0..self.at_time.len() {
+            let (e, de) = self.mesh_error(m);
+            self.at_time[m] = (e, de, self.stiffness_factor(m));
+        }
     }
 
     /// Error e and rate ė of mesh `m` at the current time.
@@ -97,12 +111,12 @@ impl<'a> Evaluator<'a> {
         }
         for m in 0..self.system.meshes.len() {
             let mesh = &self.system.meshes[m];
-            let (e, de) = self.mesh_error(m);
+            let (e, de, kf) = self.at_time[m];
             let (d, dd) = (mesh.g.dot(q) + e, mesh.g.dot(v) + de);
-            let kf = self.stiffness_factor(m);
             let f = mesh.law.force(d, dd, mesh.stiffness_n_per_m, mesh.damping_ns_per_m, kf);
             mesh.g.axpy(f.force_n, out);
             self.forces[m] = f;
+            self.segments[m] = segment(&mesh.law, d, &f);
         }
     }
 
@@ -122,6 +136,13 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// The affine piece of every mesh law at the last [`Evaluator::internal_force`] call, when
+    /// every law is piecewise affine in (δ, δ̇) at a fixed time (Linear, ContactLoss, Backlash);
+    /// `None` with an IMPACT law. Two states with equal pieces see the same affine force law.
+    pub fn affine_segments(&self) -> Option<&[u8]> {
+        self.piecewise_affine.then_some(&self.segments[..])
+    }
+
     /// The mesh part of a K_T, C_T combination in low-rank form: the mesh vectors g_m and the
     /// weights a ∂F_m/∂δ + b ∂F_m/∂δ̇ of the last [`Evaluator::internal_force`] call, so that
     /// [`Evaluator::add_mesh_tangent`] adds Σ_m w_m g_m g_mᵀ.
@@ -130,6 +151,25 @@ impl<'a> Evaluator<'a> {
             *w = a * f.d_delta + b * f.d_rate;
         }
         (&self.columns, &self.weights)
+    }
+}
+
+/// The affine piece of `law` at deflection δ with response `f`: 0 for no force, 1 drive contact,
+/// 2 coast contact (backlash); the linear law has one piece; IMPACT is not piecewise affine (its
+/// pieces are never compared).
+fn segment(law: &MeshLaw, delta: f64, f: &MeshForce) -> u8 {
+    match *law {
+        MeshLaw::Linear | MeshLaw::Impact { .. } => 0,
+        MeshLaw::ContactLoss => u8::from(f.d_delta != 0.0 || f.d_rate != 0.0),
+        MeshLaw::Backlash { backlash_m } => {
+            if delta > 0.0 {
+                1
+            } else if delta < -backlash_m {
+                2
+            } else {
+                0
+            }
+        }
     }
 }
 

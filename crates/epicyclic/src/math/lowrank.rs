@@ -8,8 +8,12 @@
 //! mesh leaving contact, when J₀ holds it in contact). The identity loses accuracy in proportion to
 //! the condition number of the capacitance matrix, so [`Woodbury::solve`] returns `None` above a
 //! bound and the caller refactorises J instead.
+//!
+//! The capacitance system is a few meshes wide (6 for three stars, 12 contact flanks), where the
+//! call overhead of a general LU dominates, so it is factorised by the short Gaussian elimination
+//! with partial pivoting below (LAPACK's getrf order); J₀ itself goes through [`LuWorkspace`].
 
-use super::{LuWorkspace, Matrix};
+use super::LuWorkspace;
 
 /// Buffers of the Woodbury solve for n coordinates and at most `rank` columns.
 pub struct Woodbury {
@@ -19,10 +23,13 @@ pub struct Woodbury {
     z: Vec<f64>,
     /// S = GᵀZ, rank × rank column-major (s[i + rank j] = g_iᵀ z_j).
     s: Vec<f64>,
-    cap: Matrix,
-    cap_lu: LuWorkspace,
-    /// [W Gᵀ y | I]: the right-hand sides of the capacitance system (rank × (rank + 1)).
-    rhs: Vec<f64>,
+    /// The capacitance matrix I + W S, then its LU factors (rank × rank column-major).
+    cap: Vec<f64>,
+    pivots: Vec<usize>,
+    /// t = (I + W S)⁻¹ W Gᵀ y.
+    t: Vec<f64>,
+    /// One column of the inverse (for the condition number).
+    column: Vec<f64>,
     y: Vec<f64>,
 }
 
@@ -34,9 +41,10 @@ impl Woodbury {
             rank,
             z: vec![0.0; n * rank],
             s: vec![0.0; rank * rank],
-            cap: Matrix::zeros(rank, rank),
-            cap_lu: LuWorkspace::with_right_hand_sides(rank, rank + 1),
-            rhs: vec![0.0; rank * (rank + 1)],
+            cap: vec![0.0; rank * rank],
+            pivots: vec![0; rank],
+            t: vec![0.0; rank],
+            column: vec![0.0; rank],
             y: vec![0.0; n],
         }
     }
@@ -71,8 +79,9 @@ impl Woodbury {
 
     /// Solves (J₀ + G diag(w) Gᵀ) x = b in place (`x` holds b on entry) with `lu` holding J₀ and
     /// Z, S set for every column of non-zero weight. Returns the 1-norm condition number of the
-    /// capacitance matrix (1 when every weight is zero), or `None`, leaving `x` untouched, when that
-    /// matrix is singular or its condition number exceeds `max_condition`.
+    /// capacitance matrix C = I + W S (1 when every weight is zero; the bound (1 + ‖WS‖)/(1 − ‖WS‖)
+    /// when ‖W S‖₁ < ½), or `None`, leaving `x` untouched, when C is singular or its condition
+    /// number exceeds `max_condition`.
     pub fn solve<C: AsRef<[(usize, f64)]>>(
         &mut self,
         lu: &mut LuWorkspace,
@@ -91,25 +100,28 @@ impl Woodbury {
         for j in 0..m {
             for (i, &wi) in w.iter().enumerate().take(m) {
                 let delta = if i == j { 1.0 } else { 0.0 };
-                self.cap.set(i, j, delta + wi * self.s[i + m * j]);
+                self.cap[i + m * j] = delta + wi * self.s[i + m * j];
             }
         }
-        if !self.cap_lu.factor(&self.cap) {
+        let norm = norm1(m, |i, j| self.cap[i + m * j]);
+        // ‖W S‖₁ < ½ bounds the condition by (1 + ‖W S‖)/(1 − ‖W S‖) < 3 (Neumann series); only
+        // larger updates (a mesh leaving contact) pay for the explicit inverse
+        let update = norm1(m, |i, j| w[i] * self.s[i + m * j]);
+        if !small_lu(m, &mut self.cap, &mut self.pivots) {
             return None;
         }
-        self.rhs.iter_mut().for_each(|r| *r = 0.0);
-        for (i, g) in columns.iter().enumerate().take(m) {
-            self.rhs[i] = if w[i] == 0.0 { 0.0 } else { w[i] * dot(g.as_ref(), &self.y) };
-            self.rhs[m * (i + 1) + i] = 1.0;
-        }
-        self.cap_lu.solve_many_in_place(&mut self.rhs, m + 1);
-        let condition = norm1(m, |i, j| self.cap.get(i, j)) * norm1(m, |i, j| self.rhs[m * (j + 1) + i]);
+        let condition =
+            if update < 0.5 { (1.0 + update) / (1.0 - update) } else { norm * self.inverse_norm1() };
         if condition.is_nan() || condition > max_condition {
             return None;
         }
+        for (i, g) in columns.iter().enumerate().take(m) {
+            self.t[i] = if w[i] == 0.0 { 0.0 } else { w[i] * dot(g.as_ref(), &self.y) };
+        }
+        small_solve(m, &self.cap, &self.pivots, &mut self.t);
         x.copy_from_slice(&self.y);
         for j in 0..m {
-            let t = self.rhs[j];
+            let t = self.t[j];
             if t != 0.0 {
                 for (xi, zi) in x.iter_mut().zip(&self.z[j * n..(j + 1) * n]) {
                     *xi -= t * zi;
@@ -117,6 +129,72 @@ impl Woodbury {
             }
         }
         Some(condition)
+    }
+}
+
+impl Woodbury {
+    /// ‖C⁻¹‖₁ of the factorised capacitance matrix C, column by column.
+    fn inverse_norm1(&mut self) -> f64 {
+        let m = self.rank;
+        let mut norm = 0.0_f64;
+        for j in 0..m {
+            self.column.iter_mut().enumerate().for_each(|(i, c)| *c = if i == j { 1.0 } else { 0.0 });
+            small_solve(m, &self.cap, &self.pivots, &mut self.column);
+            norm = norm.max(self.column.iter().map(|c| c.abs()).sum());
+        }
+        norm
+    }
+}
+
+/// LU factorisation with partial pivoting of the m × m column-major `a` in place (unit lower
+/// factor below the diagonal, row interchanges in `pivots` as LAPACK's getrf). False when a pivot
+/// is zero or not finite relative to the largest entry.
+fn small_lu(m: usize, a: &mut [f64], pivots: &mut [usize]) -> bool {
+    let scale = a.iter().fold(0.0_f64, |s, x| s.max(x.abs())).max(f64::MIN_POSITIVE);
+    for k in 0..m {
+        let p = (k..m).fold(k, |p, i| if a[i + m * k].abs() > a[p + m * k].abs() { i } else { p });
+        let pivot = a[p + m * k];
+        if !(pivot.is_finite() && pivot.abs() > scale * 1e-15) {
+            return false;
+        }
+        pivots[k] = p;
+        if p != k {
+            for j in 0..m {
+                a.swap(k + m * j, p + m * j);
+            }
+        }
+        for i in k + 1..m {
+            a[i + m * k] /= pivot;
+        }
+        for j in k + 1..m {
+            let u = a[k + m * j];
+            if u != 0.0 {
+                for i in k + 1..m {
+                    a[i + m * j] -= a[i + m * k] * u;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves A x = b in place with the factors of [`small_lu`].
+fn small_solve(m: usize, lu: &[f64], pivots: &[usize], b: &mut [f64]) {
+    for (k, &p) in pivots.iter().enumerate().take(m) {
+        b.swap(k, p);
+    }
+    for j in 0..m {
+        let bj = b[j];
+        for i in j + 1..m {
+            b[i] -= lu[i + m * j] * bj;
+        }
+    }
+    for j in (0..m).rev() {
+        b[j] /= lu[j + m * j];
+        let bj = b[j];
+        for i in 0..j {
+            b[i] -= lu[i + m * j] * bj;
+        }
     }
 }
 
@@ -132,6 +210,7 @@ fn norm1(m: usize, a: impl Fn(usize, usize) -> f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Matrix;
 
     fn lcg(seed: &mut u64) -> f64 {
         *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);

@@ -20,14 +20,8 @@ pub struct LuWorkspace {
 impl LuWorkspace {
     /// Workspace for n × n systems.
     pub fn new(n: usize) -> Self {
-        Self::with_right_hand_sides(n, 1)
-    }
-
-    /// Workspace for n × n systems solved for up to `k` right-hand sides at once
-    /// ([`LuWorkspace::solve_many_in_place`]).
-    pub fn with_right_hand_sides(n: usize, k: usize) -> Self {
         let req = factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default())
-            .or(solve::solve_in_place_scratch::<usize, f64>(n, k.max(1), Par::Seq));
+            .or(solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq));
         Self {
             n,
             lu: Mat::zeros(n, n),
@@ -73,17 +67,6 @@ impl LuWorkspace {
         let perm = PermRef::new_checked(&self.perm, &self.perm_inv, n);
         let stack = MemStack::new(&mut self.scratch);
         let rhs = MatMut::from_column_major_slice_mut(x, n, 1);
-        solve::solve_in_place(self.lu.as_ref(), self.lu.as_ref(), perm, rhs, Par::Seq, stack);
-    }
-
-    /// Solves A X = B in place for the `k` columns of B stored column-major in `x` (n·k entries);
-    /// `k` must not exceed the count the workspace was made for.
-    pub fn solve_many_in_place(&mut self, x: &mut [f64], k: usize) {
-        debug_assert!(self.factored, "solve before a successful factorisation");
-        let n = self.n;
-        let perm = PermRef::new_checked(&self.perm, &self.perm_inv, n);
-        let stack = MemStack::new(&mut self.scratch);
-        let rhs = MatMut::from_column_major_slice_mut(&mut x[..n * k], n, k);
         solve::solve_in_place(self.lu.as_ref(), self.lu.as_ref(), perm, rhs, Par::Seq, stack);
     }
 }

@@ -11,7 +11,10 @@
 //! meshes × meshes system, exact to round-off. J is refactorised only when that small system is
 //! ill-conditioned, or at every iteration on request ([`TangentUpdate::Refactorise`]). Models
 //! whose columns g move with the state (tooth contact: the line of action turns) recompute
-//! Z = J₀⁻¹ g for their active columns at each iteration. α = 0 is Newmark's average acceleration,
+//! Z = J₀⁻¹ g for their active columns at each iteration. Piecewise-affine laws (contact loss,
+//! backlash) stop as soon as a correction leaves every mesh on the affine piece whose tangent it
+//! used: the force is then exactly that affine law and the correction exact, so the step costs
+//! two evaluations and one solve. α = 0 is Newmark's average acceleration,
 //! which conserves energy for linear undamped systems; α < 0 damps unresolved stiff modes.
 //!
 //! The integrator is generic over a [`SecondOrder`] model, so the lumped model and the
@@ -72,6 +75,8 @@ pub(crate) struct Hht<M: SecondOrder> {
     levels: Vec<Level>,
     /// Weight changes ΔW = W − W_ref of the current iteration.
     dw: Vec<f64>,
+    /// Affine pieces of the mesh laws at the tangent of the last correction.
+    segments: Vec<u8>,
     /// The dense Newton matrix (refactorising path and fallback).
     jac: Matrix,
     /// LU of the constant J (linear model) or of `jac`.
@@ -129,6 +134,7 @@ impl<M: SecondOrder> Hht<M> {
                 .collect();
         }
         let dw = vec![0.0; ev.tangent_rank()];
+        let segments = ev.affine_segments().map_or_else(Vec::new, <[u8]>::to_vec);
         // a₀ = M⁻¹ (F0(t₀) − f(q₀, v₀, t₀))
         let mut f_n = vec![0.0; n];
         let mut load_n = vec![0.0; n];
@@ -161,6 +167,7 @@ impl<M: SecondOrder> Hht<M> {
             tangent,
             levels,
             dw,
+            segments,
             jac,
             lu,
             q_tilde: vec![0.0; n],
@@ -263,10 +270,20 @@ impl<M: SecondOrder> Hht<M> {
         self.ev.loads(&mut self.load1);
         let mut a1 = std::mem::take(&mut self.a);
         let mut iterations = 0;
+        let mut final_evaluated = false;
         let outcome = loop {
             self.residual(&a1, h, stats);
             iterations += 1;
             stats.newton_iterations += 1;
+            // a piecewise-affine force whose pieces did not change under the last correction is
+            // exactly the affine force that correction solved for: converged, and f1 is final
+            if iterations > 1 && self.ev.affine_segments().is_some_and(|s| s == &self.segments[..]) {
+                final_evaluated = true;
+                break Ok(());
+            }
+            if let Some(s) = self.ev.affine_segments() {
+                self.segments.copy_from_slice(s);
+            }
             self.r.iter_mut().for_each(|x| *x = -*x);
             if self.linear {
                 self.lu.solve_in_place(&mut self.r);
@@ -290,7 +307,9 @@ impl<M: SecondOrder> Hht<M> {
         };
         if outcome.is_ok() {
             // final state and its internal force
-            self.residual(&a1, h, stats);
+            if !final_evaluated {
+                self.residual(&a1, h, stats);
+            }
             std::mem::swap(&mut self.f_n, &mut self.f1);
             std::mem::swap(&mut self.load_n, &mut self.load1);
         }

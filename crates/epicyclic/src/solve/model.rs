@@ -66,6 +66,12 @@ pub(crate) trait SecondOrder {
     /// The per-mesh output forces [N] of the last internal-force call, written into `out` (what
     /// the samples carry as `mesh_forces_n`).
     fn output_forces(&self, out: &mut [f64]);
+    /// The affine piece of every mesh law at the last internal-force call when f is piecewise
+    /// affine in (q, q̇) at every fixed time, else `None`. A Newton correction computed with the
+    /// tangent of one piece is exact when the corrected state lies in the same pieces.
+    fn affine_segments(&self) -> Option<&[u8]> {
+        None
+    }
     /// True when f is affine in (q, q̇) at every fixed time (coefficients may vary with time, as a
     /// linear mesh law with time-varying stiffness): one Newton iteration with the tangent at that
     /// time is then exact, and the convergence check is skipped.
@@ -126,6 +132,9 @@ impl SecondOrder for Evaluator<'_> {
         for (o, f) in out.iter_mut().zip(&self.forces) {
             *o = f.force_n;
         }
+    }
+    fn affine_segments(&self) -> Option<&[u8]> {
+        Evaluator::affine_segments(self)
     }
     fn affine_in_state(&self) -> bool {
         self.system().meshes.iter().all(|m| m.law.is_linear())
