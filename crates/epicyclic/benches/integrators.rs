@@ -7,9 +7,10 @@
 //! - One common period (T_c = 3.53 s, window [0.2, 0.2 + T_c]) with HHT-α (Δt = 1e-4 s): the
 //!   linear model, and Backlash + ContactLine on both stages (the case of issue 15).
 //! - "before" is the path of main @05be893 as it can still be called: every Newton iteration
-//!   refactorises J ([`TangentUpdate::Refactorise`]) and an observer evaluates the internal force
-//!   again at every sample (what the output loop did). "after" is the default: Woodbury updates
-//!   of J₀ and the stepper's own mesh forces in the samples.
+//!   refactorises J and Newton iterates to 1e-12 m ([`TangentUpdate::Refactorise`]), and an
+//!   observer evaluates the internal force again at every sample (what the output loop did).
+//!   "after" is the default: Woodbury updates of J₀, the piecewise-affine stop and the stepper's
+//!   own mesh forces in the samples.
 //! - A nonlinear speed study: input speed 100…3000 r/min (8 points), Backlash + ContactLine, on
 //!   both cores, each point from the frozen statics through a settling time of 0.05 s, then two
 //!   common periods; Δt = T_mesh,2 / 32 (32 steps per stage-2 mesh period, capped at 1e-4 s). The

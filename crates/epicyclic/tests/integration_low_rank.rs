@@ -1,7 +1,8 @@
 //! Low-rank (Woodbury) mesh updates in HHT-α (MODEL.md §8.3): solving each Newton iteration with
 //! J₀ factorised once per step size plus a meshes × meshes system gives the same run as
-//! refactorising J at every iteration, for every mesh law and stiffness model, and it is what
-//! the nonlinear runs do (low-rank updates counted, almost no factorisations).
+//! refactorising J at every iteration (the path of main, iterated to the Newton tolerance), for
+//! every mesh law and stiffness model, and it is what the nonlinear runs do (low-rank updates
+//! counted, almost no factorisations).
 
 use epicyclic::assembly::assemble;
 use epicyclic::model::{preset, InitialState, MeshLawSpec, StiffnessModel, TrainSpec};
@@ -50,8 +51,10 @@ fn relative_difference(a: &Trajectory, b: &Trajectory) -> f64 {
 
 // Woodbury is an identity, so the two paths differ only by round-off in each solve (≈ 1e-15
 // relative, amplified by the capacitance condition, which the solver keeps below 1e6 and which is
-// ≈ 1 here); Newton stops both at the same 1e-12 m correction, whose remainder is quadratically
-// small. 1e-10 relative on the mesh forces leaves room for that over 200 steps while any error in
+// ≈ 1 here). The refactorising path also iterates Newton to the 1e-12 m tolerance where the
+// low-rank path stops piecewise-affine laws (contact loss, backlash) once a correction keeps
+// every mesh on its affine piece (exact then), so the comparison covers that stop too; the
+// remainder of a converged Newton iteration is quadratically small. 1e-10 relative on the mesh forces leaves room for that over 200 steps while any error in
 // the update (a wrong weight, a stale column) shows at the 1e-3 level or more. At 2 % of the
 // nominal torque the meshes separate, so the down-dates w < w_ref (contact loss, free flight) are
 // exercised too; the test checks that they happen.

@@ -103,11 +103,15 @@ pub fn simulate_from(
     v0: &[f64],
     observer: &mut dyn Observer,
 ) -> Result<RunOutcome, ContactError> {
-    simulate_from_with(model, config, TangentUpdate::default(), (start_s, q0, v0), observer)
+    // the flank gradients move with the state, so a Woodbury update re-solves J₀⁻¹ g for every
+    // loaded flank at each iteration; measured (benches/contact.rs) that is slower than one dense
+    // factorisation of the 32 × 32 matrix, so the contact model refactorises
+    simulate_from_with(model, config, TangentUpdate::Refactorise, (start_s, q0, v0), observer)
 }
 
 /// As [`simulate_from`] from (t₀, q₀, q̇₀) = `start`, with the way HHT-α solves with its Newton
-/// matrix chosen (the same results to round-off).
+/// matrix chosen (the same results to round-off; [`simulate_from`] refactorises, which is faster
+/// for this model).
 pub fn simulate_from_with(
     model: &ContactModel,
     config: &SimConfig,

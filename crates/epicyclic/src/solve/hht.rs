@@ -14,7 +14,8 @@
 //! Z = J₀⁻¹ g for their active columns at each iteration. Piecewise-affine laws (contact loss,
 //! backlash) stop as soon as a correction leaves every mesh on the affine piece whose tangent it
 //! used: the force is then exactly that affine law and the correction exact, so the step costs
-//! two evaluations and one solve. α = 0 is Newmark's average acceleration,
+//! two evaluations and one solve ([`TangentUpdate::Refactorise`] keeps the full iteration to the
+//! 10⁻¹² m tolerance, as the reference path). α = 0 is Newmark's average acceleration,
 //! which conserves energy for linear undamped systems; α < 0 damps unresolved stiff modes.
 //!
 //! The integrator is generic over a [`SecondOrder`] model, so the lumped model and the
@@ -277,7 +278,11 @@ impl<M: SecondOrder> Hht<M> {
             stats.newton_iterations += 1;
             // a piecewise-affine force whose pieces did not change under the last correction is
             // exactly the affine force that correction solved for: converged, and f1 is final
-            if iterations > 1 && self.ev.affine_segments().is_some_and(|s| s == &self.segments[..]) {
+            let shortcut = self.tangent == TangentUpdate::LowRank;
+            if shortcut
+                && iterations > 1
+                && self.ev.affine_segments().is_some_and(|s| s == &self.segments[..])
+            {
                 final_evaluated = true;
                 break Ok(());
             }

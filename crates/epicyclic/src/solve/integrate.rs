@@ -96,10 +96,12 @@ pub struct RunOutcome {
 pub enum TangentUpdate {
     /// Factorise the matrix with reference mesh stiffnesses once per step size and solve each
     /// iteration by the Woodbury identity (exact to round-off); refactorise only when the small
-    /// meshes × meshes system is ill-conditioned.
+    /// meshes × meshes system is ill-conditioned; piecewise-affine laws stop as soon as a
+    /// correction keeps every mesh on its affine piece (the correction is then exact).
     #[default]
     LowRank,
-    /// Refactorise the full matrix at every Newton iteration (the reference path).
+    /// The reference path (main @05be893): refactorise the full matrix at every Newton iteration
+    /// and iterate until the correction is below 10⁻¹² m, also for piecewise-affine laws.
     Refactorise,
 }
 
