@@ -2,76 +2,27 @@
 //! forces in tables, N in files (column names carry the unit).
 
 use anyhow::{Context, Result};
-use epicyclic::analysis::LoadSharing;
 use epicyclic::assembly::System;
-use epicyclic::model::GearTrain;
-use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 
-/// Machine-readable summary of one run.
-#[derive(Serialize)]
-pub struct Summary<'a> {
-    /// Model file or preset name.
-    pub model: String,
-    /// How the response was computed.
-    pub method: String,
-    /// Number of stars.
-    pub stars: usize,
-    /// Anchor mode.
-    pub anchor: String,
-    /// Window [s].
-    pub window_s: (f64, f64),
-    /// Samples in the window.
-    pub samples: usize,
-    /// Load sharing (absent when undefined: a stage's total force was not positive).
-    pub sharing: Option<&'a LoadSharing>,
-    /// Why the load sharing is undefined, when it is.
-    pub sharing_error: Option<String>,
-    /// Time-integration statistics (simulate only).
-    pub solver: Option<epicyclic::solve::RunOutcome>,
-    /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].
-    pub ideal_output_torque_nm: f64,
-    /// Validation warnings.
-    pub warnings: &'a [String],
+/// Machine-readable summary of one run (built by the library, shared with the Python package).
+pub use epicyclic::summary::RunSummary as Summary;
+
+/// The CLI's writers of a [`Summary`]: pretty JSON and the engineer's table.
+pub trait SummaryOutput {
+    /// The summary as pretty JSON.
+    fn to_json(&self) -> Result<String>;
+    /// Prints the engineer's table.
+    fn print_table(&self, out: &mut impl Write) -> Result<()>;
 }
 
-impl<'a> Summary<'a> {
-    /// Builds the summary of a run.
-    pub fn new(
-        model: String,
-        method: &str,
-        train: &'a GearTrain,
-        sharing: Result<&'a LoadSharing, String>,
-        window_s: (f64, f64),
-        samples: usize,
-    ) -> Self {
-        let (sharing, sharing_error) = match sharing {
-            Ok(s) => (Some(s), None),
-            Err(e) => (None, Some(e)),
-        };
-        Self {
-            model,
-            method: method.to_string(),
-            stars: train.star_count(),
-            anchor: format!("{:?}", train.anchor),
-            window_s,
-            samples,
-            sharing,
-            sharing_error,
-            solver: None,
-            ideal_output_torque_nm: train.ideal_output_torque_nm(),
-            warnings: &train.warnings,
-        }
-    }
-
-    /// The summary as pretty JSON.
-    pub fn to_json(&self) -> Result<String> {
+impl SummaryOutput for Summary<'_> {
+    fn to_json(&self) -> Result<String> {
         serde_json::to_string_pretty(self).context("serialising the summary")
     }
 
-    /// Prints the engineer's table.
-    pub fn print_table(&self, out: &mut impl Write) -> Result<()> {
+    fn print_table(&self, out: &mut impl Write) -> Result<()> {
         writeln!(
             out,
             "epicyclic — {} — model `{}` (N = {}, {})",

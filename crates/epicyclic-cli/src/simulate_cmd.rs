@@ -7,9 +7,9 @@ use crate::output::{ensure_dir, finish, History, Summary, TimeSeriesWriter};
 use crate::run_cmd::Format;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use epicyclic::model::InitialState;
-use epicyclic::solve::{Decimate, Flow, Method, NullObserver, Observer, Sample};
-use epicyclic::{sim_config, SimulationRun};
+use epicyclic::model::{InitialState, IntegratorKind};
+use epicyclic::solve::{Decimate, Flow, NullObserver, Observer, Sample};
+use epicyclic::{SimulationRequest, SimulationRun};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -97,19 +97,13 @@ fn window(text: &str) -> Result<(f64, f64)> {
 /// Runs `epicyclic simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let (_, mut train) = args.model.load()?;
-    if let Some(w) = &args.window {
-        train.simulation.window_s = window(w)?;
-    }
-    let mut config = sim_config(&train);
-    apply_overrides(args, &mut config)?;
+    let window_s = args.window.as_deref().map(window).transpose()?;
     if let Some(t) = args.t_end {
         if !(t > 0.0 && t.is_finite()) {
             return Err(bad(format!("--t-end {t}: must be > 0")));
         }
-        config.t_end_s = t;
-        let (t0, t1) = train.simulation.window_s;
-        train.simulation.window_s = (t0.min(t), t1.min(t));
     }
+    let config = request(args, window_s).configure(&mut train).map_err(|e| bad(e.to_string()))?;
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
     }
@@ -137,65 +131,29 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     report(args, &run)
 }
 
-fn apply_overrides(args: &SimulateArgs, config: &mut epicyclic::solve::SimConfig) -> Result<()> {
-    if let Some(dt) = args.output_dt {
-        config.output_dt_s = dt;
-    }
-    if let Some(init) = args.initial {
-        config.initial = match init {
+/// The flags as a library request.
+fn request(args: &SimulateArgs, window_s: Option<(f64, f64)>) -> SimulationRequest {
+    SimulationRequest {
+        method: args.method.map(|m| match m {
+            MethodArg::Hht => IntegratorKind::Hht,
+            MethodArg::Dopri5 => IntegratorKind::DormandPrince,
+        }),
+        t_end_s: args.t_end,
+        dt_s: args.dt,
+        rtol: args.rtol,
+        atol: args.atol,
+        fixed_step_s: args.fixed_step,
+        window_s,
+        output_dt_s: args.output_dt,
+        initial: args.initial.map(|i| match i {
             InitialArg::Static => InitialState::FrozenStatic,
             InitialArg::Zero => InitialState::Zero,
-        };
-    }
-    let (dt0, alpha0, rtol0, atol0) = match config.method {
-        Method::Hht { dt_s, alpha } => (dt_s, alpha, 1e-3, 1e-6),
-        Method::DormandPrince { rtol, atol, .. } => (1e-4, -0.05, rtol, atol),
-    };
-    let method = args.method.unwrap_or(match config.method {
-        Method::Hht { .. } => MethodArg::Hht,
-        Method::DormandPrince { .. } => MethodArg::Dopri5,
-    });
-    config.method = match method {
-        MethodArg::Hht => Method::Hht { dt_s: args.dt.unwrap_or(dt0), alpha: alpha0 },
-        MethodArg::Dopri5 => Method::DormandPrince {
-            rtol: args.rtol.unwrap_or(rtol0),
-            atol: args.atol.unwrap_or(atol0),
-            fixed_step_s: args.fixed_step,
-            max_step_s: None,
-        },
-    };
-    if let (MethodArg::Hht, Some(dt), None) = (method, args.dt, args.output_dt) {
-        // a new step without a new output interval: sample at the step points
-        config.output_dt_s = dt;
-    }
-    Ok(())
-}
-
-fn method_name(m: &Method) -> String {
-    match m {
-        Method::Hht { dt_s, alpha } => format!("HHT-α (α = {alpha}, Δt = {dt_s:e} s)"),
-        Method::DormandPrince { rtol, atol, fixed_step_s: None, .. } => {
-            format!("Dormand–Prince 5(4) (rtol = {rtol:e}, atol = {atol:e})")
-        }
-        Method::DormandPrince { fixed_step_s: Some(h), .. } => {
-            format!("Dormand–Prince 5(4), fixed step {h:e} s")
-        }
+        }),
     }
 }
 
 fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
-    let window = run.train.simulation.window_s;
-    let samples = run.sharing.as_ref().map(|s| s.window_s).ok();
-    let count = run.trajectory.times_s.iter().filter(|&&t| t < window.1).count();
-    let mut summary = Summary::new(
-        args.model.label(),
-        &format!("time integration, {}", method_name(&run.config.method)),
-        &run.train,
-        run.sharing.as_ref().map_err(|e| e.to_string()),
-        samples.unwrap_or(window),
-        count,
-    );
-    summary.solver = Some(run.outcome);
+    let summary = Summary::simulation(args.model.label(), run);
     let plot = args.plot.then(|| History {
         system: &run.system,
         label: format!("{} ({})", args.model.label(), summary.method),

@@ -25,6 +25,9 @@ pub mod modal;
 pub mod model;
 pub mod solve;
 pub mod study;
+pub mod summary;
 
 mod run;
+mod run_request;
 pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};
+pub use run_request::{method_label, SimulationRequest};

@@ -1,0 +1,84 @@
+"""`sweep`: the library's parallel sweep, row for row equal to `epicyclic sweep`'s sweep.csv."""
+
+import csv
+import math
+
+import numpy as np
+import pytest
+
+import epicyclic
+from epicyclic import Model, ModelError
+
+GRID = {"stage1.drive_pressure_angle_deg": "20:34:8", "anchor": "SunAnchored,PaperCompat"}
+
+
+def _same(cell: str, value) -> bool:
+    """A sweep.csv cell against a Python value: floats bit for bit (the CSV holds the shortest
+    round-trip text), missing values as empty cells."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return cell == "" or cell == "NaN"
+    if isinstance(value, (float, np.floating)):
+        return float(cell) == float(value)
+    return cell == str(value)
+
+
+def test_sweep_equals_cli_sweep_row_for_row(run_cli, tmp_path):
+    args = ["sweep", "--threads", "2", "--progress", "never", "--out", str(tmp_path)]
+    for path, values in GRID.items():
+        args += ["--param", f"{path}={values}"]
+    done = run_cli(*args)
+    assert done.returncode == 0, done.stderr
+    with open(tmp_path / "sweep.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    table = epicyclic.sweep("paper", GRID, threads=2, as_frame=False)
+    assert list(table) == header
+    assert len(body) == 16 and all(len(table[c]) == 16 for c in header)
+    for r, row in enumerate(body):
+        for c, name in enumerate(header):
+            assert _same(row[c], table[name][r]), (r, name, row[c], table[name][r])
+
+
+def _column_bytes(table, name, rows=slice(None)):
+    column = np.asarray(table[name])[rows]
+    return column.tobytes() if column.dtype != object else list(column)
+
+
+def test_rows_do_not_depend_on_threads_or_chunks():
+    # every point is solved alone with sequential linear algebra: any pool size, any index range
+    # gives bitwise the same rows (what distributed.sweep relies on)
+    full = epicyclic.sweep("paper", GRID, threads=2, as_frame=False)
+    one = epicyclic.sweep("paper", GRID, threads=1, as_frame=False)
+    part = epicyclic.sweep("paper", GRID, threads=1, indices=(5, 11), as_frame=False)
+    for name in full:
+        assert _column_bytes(full, name) == _column_bytes(one, name), name
+        assert _column_bytes(part, name) == _column_bytes(full, name, slice(5, 11)), name
+
+
+def test_sequences_and_dataframe():
+    pd = pytest.importorskip("pandas")
+    frame = epicyclic.sweep(Model.preset("paper"), {"stage1.drive_pressure_angle_deg": np.linspace(20, 34, 8)})
+    assert isinstance(frame, pd.DataFrame) and len(frame) == 8
+    assert (frame["status"] == "ok").all()
+    # the paper's Fig. 13 trend (MODEL.md §11 O21): stage-1 LSC falls from 1.3077 at 20° to 1.2586 at 34°
+    assert abs(frame["stage1_lsc"].iloc[0] - 1.3077) < 5e-5 and abs(frame["stage1_lsc"].iloc[-1] - 1.2586) < 5e-5
+    assert frame["stage1.drive_pressure_angle_deg"].tolist() == list(np.linspace(20, 34, 8))
+
+
+def test_progress_callback_and_failed_points():
+    seen = []
+    table = epicyclic.sweep(
+        "paper", {"stage1.drive_pressure_angle_deg": [20, 95]}, progress=lambda d, t: seen.append((d, t)), as_frame=False
+    )
+    assert seen[-1] == (2, 2)
+    assert list(table["status"]) == ["ok", "failed"]
+    assert "stage1.drive_pressure_angle_deg" in table["error"][1] and math.isnan(table["stage1_lsc"][1])
+
+
+def test_bad_grid_raises_model_error_naming_the_axis():
+    with pytest.raises(ModelError) as info:
+        epicyclic.sweep("paper", {"stage1.no_such_field": [1, 2]})
+    assert info.value.field == "stage1.no_such_field"
+    with pytest.raises(ModelError) as info:
+        epicyclic.sweep("paper", {"stage1.drive_pressure_angle_deg": "20:34"})
+    assert info.value.field == "stage1.drive_pressure_angle_deg"

@@ -1,0 +1,100 @@
+//! The machine-readable summary of one run (exact periodic or time integration): what
+//! `epicyclic run --format json` and `simulate --format json` print and the Python package's
+//! `Result.summary` holds. The library only builds it; serialising it (JSON) is the front end's
+//! job, so the field order here is the order of the JSON keys.
+
+use crate::analysis::LoadSharing;
+use crate::model::GearTrain;
+use crate::solve::RunOutcome;
+use crate::{method_label, PeriodicRun, SimulationRun};
+use serde::Serialize;
+
+/// Machine-readable summary of one run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary<'a> {
+    /// Model file or preset name.
+    pub model: String,
+    /// How the response was computed.
+    pub method: String,
+    /// Number of stars.
+    pub stars: usize,
+    /// Anchor mode.
+    pub anchor: String,
+    /// Window [s].
+    pub window_s: (f64, f64),
+    /// Samples in the window.
+    pub samples: usize,
+    /// Load sharing (absent when undefined: a stage's total force was not positive).
+    pub sharing: Option<&'a LoadSharing>,
+    /// Why the load sharing is undefined, when it is.
+    pub sharing_error: Option<String>,
+    /// Time-integration statistics (simulate only).
+    pub solver: Option<RunOutcome>,
+    /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].
+    pub ideal_output_torque_nm: f64,
+    /// Validation warnings.
+    pub warnings: &'a [String],
+}
+
+impl<'a> RunSummary<'a> {
+    /// Builds the summary of a run of `train` labelled `model`, computed by `method`, with its load
+    /// sharing (or why it is undefined) over `window_s` [s] from `samples` samples.
+    pub fn new(
+        model: String,
+        method: &str,
+        train: &'a GearTrain,
+        sharing: Result<&'a LoadSharing, String>,
+        window_s: (f64, f64),
+        samples: usize,
+    ) -> Self {
+        let (sharing, sharing_error) = match sharing {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(e)),
+        };
+        Self {
+            model,
+            method: method.to_string(),
+            stars: train.star_count(),
+            anchor: format!("{:?}", train.anchor),
+            window_s,
+            samples,
+            sharing,
+            sharing_error,
+            solver: None,
+            ideal_output_torque_nm: train.ideal_output_torque_nm(),
+            warnings: &train.warnings,
+        }
+    }
+
+    /// The summary of an exact periodic run (`epicyclic run`).
+    pub fn periodic(model: String, run: &'a PeriodicRun) -> Self {
+        let sharing = &run.sharing;
+        Self::new(
+            model,
+            "exact periodic steady state",
+            &run.train,
+            Ok(sharing),
+            sharing.window_s,
+            run.times_s.len(),
+        )
+    }
+
+    /// The summary of a time integration with its solver statistics (`epicyclic simulate`): the
+    /// window is the load sharing's, or the requested one when the load sharing is undefined; the
+    /// samples are those before the window's end.
+    pub fn simulation(model: String, run: &'a SimulationRun) -> Self {
+        let window = run.train.simulation.window_s;
+        let samples = run.sharing.as_ref().map(|s| s.window_s).ok();
+        let count = run.trajectory.times_s.iter().filter(|&&t| t < window.1).count();
+        let mut summary = Self::new(
+            model,
+            &format!("time integration, {}", method_label(&run.config.method)),
+            &run.train,
+            run.sharing.as_ref().map_err(|e| e.to_string()),
+            samples.unwrap_or(window),
+            count,
+        );
+        summary.solver = Some(run.outcome);
+        summary
+    }
+}
