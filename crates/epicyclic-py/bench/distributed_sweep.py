@@ -25,7 +25,7 @@ from pathlib import Path
 import epicyclic
 from epicyclic import distributed
 
-REPEAT = 3
+REPEAT = 2
 GRID = {"stage1.drive_pressure_angle_deg": "20:34:100", "errors.ring.eccentricity_um": "0:40:100"}
 POINTS = 10_000
 CHUNK = 500

@@ -90,15 +90,18 @@ pub fn run<'py>(
     }
     let spec = spec(model)?;
     let options = RunOptions { samples_per_fastest_period };
+    let started = Instant::now();
     let run = py
         .detach(|| PeriodicRun::with_options(&spec, options))
         .map_err(|e| from_pipeline(e, "exact periodic solution"))?;
+    let wall_time_s = started.elapsed().as_secs_f64();
     let summary = RunSummary::periodic(label, &run);
     let out = PyDict::new(py);
     out.set_item("summary_json", summary_json(&summary)?)?;
     out.set_item("times_s", vector(py, run.times_s.clone()))?;
     out.set_item("mesh_forces_n", matrix(py, &run.mesh_forces_n, run.system.meshes.len())?)?;
     out.set_item("period_s", run.solution.period_s)?;
+    out.set_item("wall_time_s", wall_time_s)?;
     put_names(&out, &run.system)?;
     put_sharing(py, &out, &run.sharing)?;
     Ok(out)

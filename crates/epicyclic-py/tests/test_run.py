@@ -68,6 +68,7 @@ def test_run_arrays_have_the_documented_shapes_and_units():
     assert r.lsc[0] == r.star_max[0].max()
     # forces in newtons: kN-level tooth forces of a ~3 MW train (table in README: ~100–500 kN)
     assert 1e4 < r.sharing.nominal_force_n.min() < 1e7
+    assert 0 < r.wall_time_s < 60  # the Rust run alone [s]
 
 
 def test_modes_first_frequency_is_the_cli_s(cli_json):
@@ -143,6 +144,8 @@ def test_model_from_toml_file(tmp_path):
     m = Model.from_toml(path)
     assert m.label == str(path) and m == Model.preset("paper-compat")
     assert Model.from_toml(str(path)) == m
+    with pytest.raises(FileNotFoundError):
+        Model.from_toml(str(tmp_path / "missing.toml"))
 
 
 def test_numerical_failure_raises_solve_error():

@@ -42,8 +42,9 @@ class Model:
     @classmethod
     def from_toml(cls, source: Union[str, "os.PathLike[str]"]) -> "Model":
         """A model from a TOML file (a path) or TOML text. A ``str`` is a path when it names an
-        existing file, else TOML text. Omitted keys take the ``paper`` values; unknown keys raise
-        :class:`ModelError`."""
+        existing file or is one line ending in ``.toml``, else TOML text. Omitted keys take the
+        ``paper`` values; unknown keys raise :class:`ModelError`; a missing file raises
+        ``FileNotFoundError``."""
         if isinstance(source, os.PathLike) or (isinstance(source, str) and _is_file(source)):
             path = os.fspath(source)
             return cls(_native.parse_toml(Path(path).read_text(encoding="utf-8")), str(path))
@@ -112,10 +113,12 @@ class Model:
 
 
 def _is_file(text: str) -> bool:
+    """True when ``text`` names a file: an existing one, or any one-line text ending in ``.toml``
+    (so that a mistyped path raises FileNotFoundError, not a TOML syntax error)."""
     if "\n" in text or "=" in text or len(text) > 4096:
         return False
     try:
-        return Path(text).is_file()
+        return Path(text).is_file() or text.strip().endswith(".toml")
     except (OSError, ValueError):
         return False
 

@@ -104,10 +104,12 @@ class RunResult(_History):
 
     period_s: float = 0.0
     """Common period of the steady state [s]."""
+    wall_time_s: float = 0.0
+    """Wall-clock time of the library's run (validation, assembly, solve, load sharing) [s]."""
 
     @classmethod
     def _from(cls, d: Dict[str, Any]) -> "RunResult":
-        return cls(**_history(d), period_s=d["period_s"])
+        return cls(**_history(d), period_s=d["period_s"], wall_time_s=d["wall_time_s"])
 
 
 @dataclass(frozen=True)
