@@ -25,7 +25,7 @@ from pathlib import Path
 import epicyclic
 from epicyclic import distributed
 
-REPEAT = 2
+REPEAT = int(os.environ.get("REPEAT", "2"))
 GRID = {"stage1.drive_pressure_angle_deg": "20:34:100", "errors.ring.eccentricity_um": "0:40:100"}
 POINTS = 10_000
 CHUNK = 500
@@ -74,6 +74,13 @@ def main():
     from dask.distributed import Client, LocalCluster
 
     rows = {}
+
+    class Rows(dict):
+        def __setitem__(self, name, t):
+            super().__setitem__(name, t)
+            print(f"{t:8.3f} s  {name}", flush=True)
+
+    rows = Rows()
     rows["CLI sweep --threads 1"] = best(lambda: cli(1))
     rows["CLI sweep --threads 2"] = best(lambda: cli(2))
     rows["epicyclic.sweep threads=1"] = best(lambda: epicyclic.sweep("paper", GRID, threads=1))
@@ -89,9 +96,7 @@ def main():
                 wall = best(lambda: study(client))
         rows[f"distributed.sweep LocalCluster {workers} worker(s)"] = wall
         overhead = (workers * wall - serial) / tasks
-        print(f"# {workers} worker(s): per-task overhead {overhead * 1e3:.1f} ms, efficiency {serial / (workers * wall):.2f}")
-    for name, t in rows.items():
-        print(f"{t:8.3f} s  {name}")
+        print(f"# {workers} worker(s): per-task overhead {overhead * 1e3:.1f} ms, efficiency {serial / (workers * wall):.2f}", flush=True)
 
 
 if __name__ == "__main__":
