@@ -68,9 +68,35 @@ impl ModelArgs {
 
 /// `epicyclic show-model`: the resolved model as TOML.
 pub fn show_model(args: &ModelArgs) -> Result<()> {
-    let (spec, _) = args.load()?;
+    let (spec, train) = args.load()?;
     let resolved = spec.resolved().map_err(|e| InputError(e.to_string()))?;
     let text = resolved.to_toml_string().context("writing the model as TOML")?;
-    crate::output::print_stdout(&text)?;
+    crate::output::print_stdout(&annotate_stiffness(&text, &train))?;
     Ok(())
+}
+
+/// Appends the computed mean stiffness as a comment to each stage's `stiffness_mean` line (the
+/// line exists only when the mean is computed from the geometry).
+fn annotate_stiffness(text: &str, train: &GearTrain) -> String {
+    let mut stage = None;
+    let mut out = String::with_capacity(text.len() + 200);
+    for line in text.lines() {
+        if line.starts_with('[') {
+            stage = match line {
+                "[stage1]" => Some(0),
+                "[stage2]" => Some(1),
+                _ => None,
+            };
+        }
+        out.push_str(line);
+        if let (Some(k), true) = (stage, line.starts_with("stiffness_mean =")) {
+            let what = if line.contains("Iso6336") { "ISO 6336-1 Method B" } else { "potential energy" };
+            out.push_str(&format!(
+                " # computed: {:.4e} N/m ({what}, drive flank)",
+                train.stages[k].stiffness_n_per_m
+            ));
+        }
+        out.push('\n');
+    }
+    out
 }

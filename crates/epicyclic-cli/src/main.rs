@@ -11,6 +11,7 @@ mod paper;
 mod plot;
 mod run_cmd;
 mod simulate_cmd;
+mod stiffness_cmd;
 mod sweep;
 mod sweep_plot;
 mod verify;
@@ -44,6 +45,9 @@ enum Command {
     Paper(paper::PaperArgs),
     /// Natural frequencies, mode classes and the resonance map.
     Modes(modes::ModesArgs),
+    /// Mesh stiffness from geometry: ISO 6336-1 Method B and the potential-energy k(τ), per flank,
+    /// for the model's meshes or one gear pair (--pair FILE).
+    Stiffness(stiffness_cmd::StiffnessArgs),
     /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
     ExportSystem(export::ExportArgs),
 }
@@ -64,6 +68,7 @@ fn main() {
         Command::Paper(args) => paper::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::ExportSystem(args) => export::run(&args),
+        Command::Stiffness(args) => stiffness_cmd::run(&args),
     };
     if let Err(err) = result {
         // `epicyclic run | head` closes the pipe early: that is not an error of ours

@@ -35,28 +35,71 @@ pub struct RunArgs {
     pub samples_per_fastest_period: usize,
 }
 
-/// Runs `epicyclic run`.
+/// What a periodic run produced, whichever solver.
+struct Outcome<'a> {
+    method: &'a str,
+    plot_suffix: &'a str,
+    train: &'a epicyclic::model::GearTrain,
+    system: &'a epicyclic::assembly::System,
+    sharing: &'a epicyclic::analysis::LoadSharing,
+    times_s: &'a [f64],
+    forces_n: &'a [Vec<f64>],
+}
+
+/// Runs `epicyclic run`: the exact harmonic solution for constant stiffness, monodromy shooting
+/// over the mesh period (`TimeVaryingRun`) for linear meshes with time-varying stiffness.
 pub fn run(args: &RunArgs) -> Result<()> {
-    let (spec, _) = args.model.load()?;
+    let (spec, train) = args.model.load()?;
+    if !train.is_linear_time_invariant() && train.stages.iter().all(|s| s.law.is_linear()) {
+        let run = epicyclic::TimeVaryingRun::new(&spec, epicyclic::DEFAULT_STEPS_PER_MESH_PERIOD)
+            .context("periodic solution with time-varying stiffness")?;
+        return report(
+            args,
+            &Outcome {
+                method: "periodic steady state, time-varying stiffness (monodromy shooting)",
+                plot_suffix: "periodic, time-varying stiffness",
+                train: &run.train,
+                system: &run.system,
+                sharing: &run.sharing,
+                times_s: &run.times_s,
+                forces_n: &run.mesh_forces_n,
+            },
+        );
+    }
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
     let run = PeriodicRun::with_options(&spec, options).context("exact periodic solution")?;
+    report(
+        args,
+        &Outcome {
+            method: "exact periodic steady state",
+            plot_suffix: "exact periodic",
+            train: &run.train,
+            system: &run.system,
+            sharing: &run.sharing,
+            times_s: &run.times_s,
+            forces_n: &run.mesh_forces_n,
+        },
+    )
+}
+
+fn report(args: &RunArgs, o: &Outcome) -> Result<()> {
     let summary = Summary::new(
         args.model.label(),
-        "exact periodic steady state",
-        &run.train,
-        Ok(&run.sharing),
-        run.sharing.window_s,
-        run.times_s.len(),
+        o.method,
+        o.train,
+        Ok(o.sharing),
+        o.sharing.window_s,
+        o.times_s.len(),
     );
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
-        write_time_series(&dir.join("timeseries.csv"), &run.system, &run.times_s, &run.mesh_forces_n)?;
+        write_time_series(&dir.join("timeseries.csv"), o.system, o.times_s, o.forces_n)?;
     }
     let plot = args.plot.then(|| History {
-        system: &run.system,
-        label: format!("{} (exact periodic)", args.model.label()),
-        times_s: &run.times_s,
-        forces_n: &run.mesh_forces_n,
+        system: o.system,
+        label: format!("{} ({})", args.model.label(), o.plot_suffix),
+        times_s: o.times_s,
+        forces_n: o.forces_n,
     });
     finish(&summary, args.out.as_deref(), plot, args.format == Format::Json)
 }

@@ -27,4 +27,6 @@ pub mod solve;
 pub mod study;
 
 mod run;
+mod run_tv;
 pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};
+pub use run_tv::{TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD};

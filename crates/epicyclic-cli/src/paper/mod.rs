@@ -4,6 +4,7 @@
 //! results do not depend on the thread count, and the report contains no timings.
 
 mod report;
+mod stiffness;
 mod studies;
 
 use crate::history_plot::write_time_histories;
@@ -77,7 +78,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         let label = format!("paper model, {mode:?}");
         write_time_histories(&dir, &run.system, &label, &run.times_s, &run.mesh_forces_n)?;
     }
-    let text = report::render(&studies, &points, &histories);
+    let text = report::render(&studies, &points, &histories) + &stiffness::section(&studies, &data, &plots)?;
     let path = args.out.join("REPORT.md");
     std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
     eprintln!(

@@ -3,8 +3,10 @@
 
 mod law;
 mod step;
-mod stiffness;
+pub mod stiffness;
 
 pub use law::{MeshForce, MeshLaw};
 pub use step::{step, step_derivative};
-pub use stiffness::{contact_line_length_m, StiffnessModel, StiffnessVariation};
+pub use stiffness::{
+    contact_line_length_m, iso6336, potential_energy, PathStiffness, StiffnessModel, StiffnessVariation,
+};

@@ -4,11 +4,15 @@
 //! `examples/paper.toml` and parses to the identical model.
 
 mod overrides;
+mod pair;
 mod spec;
+mod stiffness;
 mod train;
 mod validate;
 
+pub use pair::{PairKind, PairSpec};
 pub use spec::*;
+pub use stiffness::iso_breakdown;
 pub use train::*;
 
 /// Errors of the model layer: parsing, overrides and validation.
@@ -58,6 +62,14 @@ pub const PRESETS: &[(&str, &str)] = &[
         "adams-paper",
         "the ADAMS virtual prototype as CONTACT.md §9 defines it: adams-verification with perfect geometry (no errors)",
     ),
+    (
+        "realistic",
+        "as `paper` with the mesh stiffness of the real 80 mm gears: ISO 6336-1 Method B means (drive flank), constant",
+    ),
+    (
+        "realistic-tv",
+        "as `realistic` with the potential-energy shape of k(τ) (time-varying stiffness, STIFFNESS.md §3)",
+    ),
 ];
 
 /// The built-in preset `name`.
@@ -75,6 +87,8 @@ pub fn preset(name: &str) -> Result<TrainSpec, ModelError> {
             adams_verification(&mut spec);
             spec.errors = ErrorsSpec::zero();
         }
+        "realistic" => realistic(&mut spec, StiffnessModel::Constant),
+        "realistic-tv" => realistic(&mut spec, StiffnessModel::PotentialEnergy),
         _ => {
             let known = PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ");
             return Err(ModelError::UnknownPreset { name: name.to_string(), known });
@@ -119,6 +133,15 @@ fn adams_verification(spec: &mut TrainSpec) {
     };
 }
 
+/// STIFFNESS.md §7.3 (S18): the default train with its ISO 6336-1 Method B mean stiffness
+/// (drive flanks, 1.8608e9 / 1.7193e9 N/m) and the given shape.
+fn realistic(spec: &mut TrainSpec, shape: StiffnessModel) {
+    for stage in [&mut spec.stage1, &mut spec.stage2] {
+        stage.stiffness_mean = StiffnessMean::Iso6336;
+        stage.stiffness_model = shape;
+    }
+}
+
 impl TrainSpec {
     /// Parses a model file. Unknown keys are errors; omitted keys take the `paper` defaults.
     pub fn from_toml_str(text: &str) -> Result<Self, ModelError> {
@@ -138,6 +161,18 @@ impl TrainSpec {
         let mut out = self.clone();
         out.star_angles_deg = Some(train.star_angles_rad.iter().map(|a| a.to_degrees()).collect());
         out.operating.load_torque_nm = Some(train.load_torque_nm);
+        for (stage, model) in [&mut out.stage1, &mut out.stage2].into_iter().zip(&train.stages) {
+            if stage.stiffness_mean != StiffnessMean::Value {
+                stage.mesh_stiffness_n_per_m = model.stiffness_n_per_m;
+            }
+            let uses_pe = stage.stiffness_mean == StiffnessMean::PotentialEnergy
+                || stage.stiffness_model == StiffnessModel::PotentialEnergy;
+            // one field serves both stages: write the default only when both stages share it
+            let shared = train.stages[0].pair.tip_radius_coeff == train.stages[1].pair.tip_radius_coeff;
+            if uses_pe && shared && out.tooth.rack_tip_radius_coeff.is_none() {
+                out.tooth.rack_tip_radius_coeff = Some(model.pair.tip_radius_coeff[0]);
+            }
+        }
         let fill = |b: &mut BodySpec, m: &BodyModel| {
             b.mass_kg = Some(m.mass.mass_kg);
             b.inertia_kg_m2 = Some(m.mass.inertia_kg_m2);

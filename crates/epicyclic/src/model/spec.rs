@@ -6,7 +6,27 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::mesh::iso6336::InternalReading;
 pub use crate::mesh::StiffnessModel;
+
+/// Where a stage's mean mesh stiffness k̄ comes from (STIFFNESS.md §7.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum StiffnessMean {
+    /// The value of `mesh_stiffness_n_per_m` (default: the paper's Table 2).
+    #[default]
+    Value,
+    /// ISO 6336-1 Method B on the drive flank, c_γα b (STIFFNESS.md §2).
+    Iso6336,
+    /// The potential-energy cycle mean of the drive flank (STIFFNESS.md §3).
+    PotentialEnergy,
+}
+
+impl StiffnessMean {
+    /// True for the default choice (then it is not written to model files).
+    pub fn is_default(&self) -> bool {
+        *self == Self::Value
+    }
+}
 
 /// How the rigid-body rotation of the chain is removed and where the torque enters (§4.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -208,6 +228,10 @@ pub struct ToothSpec {
     pub dedendum_coeff: f64,
     /// Minimum clearance between the tip circles of neighbouring stars, in normal modules.
     pub star_tip_clearance_modules: f64,
+    /// Tip radius coefficient ρ_f* of the generating rack of the external gears (potential-energy
+    /// stiffness only); omitted means the largest that fits both flanks' rack (STIFFNESS.md S9).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rack_tip_radius_coeff: Option<f64>,
 }
 
 /// One stage: flank angles, face width, mesh stiffness and damping.
@@ -220,8 +244,15 @@ pub struct StageSpec {
     pub coast_pressure_angle_deg: f64,
     /// Face width b [mm].
     pub face_width_mm: f64,
-    /// Mean mesh stiffness k along the normal [N/m].
+    /// Mean mesh stiffness k along the normal [N/m] (used when `stiffness_mean = "Value"`).
     pub mesh_stiffness_n_per_m: f64,
+    /// Source of the mean stiffness: `Value` (the field above), `Iso6336` or `PotentialEnergy`
+    /// (computed from the geometry, drive flank). Omitted from written files while `Value`.
+    #[serde(skip_serializing_if = "StiffnessMean::is_default")]
+    pub stiffness_mean: StiffnessMean,
+    /// How ISO Method B reads the ring's virtual tooth number (S3). Omitted while the default.
+    #[serde(skip_serializing_if = "is_default_reading")]
+    pub iso_internal_reading: InternalReading,
     /// Mesh viscous damping c [N·s/m].
     pub mesh_damping_ns_per_m: f64,
     /// Axial sign χ of the normal (helix hand × torque direction), ±1.
@@ -230,7 +261,7 @@ pub struct StageSpec {
     pub extra_error_um: PerStar,
     /// Mesh force law (§7).
     pub law: MeshLawSpec,
-    /// Mesh stiffness model (§6): `Constant`, `Rectangular` or `ContactLine`.
+    /// Mesh stiffness shape (§6): `Constant`, `Rectangular`, `ContactLine` or `PotentialEnergy`.
     pub stiffness_model: StiffnessModel,
     /// Mesh phase offset τ₀ of the stage, as a fraction of a mesh cycle (§6.2).
     pub mesh_phase_offset: f64,
@@ -374,6 +405,24 @@ pub struct MaterialSpec {
     pub bore_ratio: f64,
     /// Ring rim thickness below the root circle, in normal modules.
     pub rim_thickness_modules: f64,
+    /// Young's modulus E of every gear [GPa] (stiffness from geometry). Omitted while 206.
+    #[serde(skip_serializing_if = "is_steel_modulus")]
+    pub youngs_modulus_gpa: f64,
+    /// Poisson's ratio ν of every gear (stiffness from geometry). Omitted while 0.3.
+    #[serde(skip_serializing_if = "is_steel_poisson")]
+    pub poisson_ratio: f64,
+}
+
+fn is_steel_modulus(v: &f64) -> bool {
+    *v == 206.0
+}
+
+fn is_steel_poisson(v: &f64) -> bool {
+    *v == 0.3
+}
+
+fn is_default_reading(v: &InternalReading) -> bool {
+    *v == InternalReading::default()
 }
 
 /// Support of one body: isotropic radial spring on x, y; axial spring on z; damping ratio.
@@ -571,6 +620,7 @@ impl Default for ToothSpec {
             addendum_coeff: 1.0,
             dedendum_coeff: 1.25,
             star_tip_clearance_modules: 0.5,
+            rack_tip_radius_coeff: None,
         }
     }
 }
@@ -582,6 +632,8 @@ impl Default for StageSpec {
             coast_pressure_angle_deg: 20.0,
             face_width_mm: 80.0,
             mesh_stiffness_n_per_m: 1e10,
+            stiffness_mean: StiffnessMean::Value,
+            iso_internal_reading: InternalReading::InfiniteWheel,
             mesh_damping_ns_per_m: 1e6,
             axial_sign: 1,
             extra_error_um: PerStar::All(0.0),
@@ -606,7 +658,13 @@ impl Default for OperatingSpec {
 
 impl Default for MaterialSpec {
     fn default() -> Self {
-        Self { density_kg_per_m3: 7850.0, bore_ratio: 0.4, rim_thickness_modules: 5.0 }
+        Self {
+            density_kg_per_m3: 7850.0,
+            bore_ratio: 0.4,
+            rim_thickness_modules: 5.0,
+            youngs_modulus_gpa: 206.0,
+            poisson_ratio: 0.3,
+        }
     }
 }
 

@@ -74,8 +74,17 @@ impl BodyModel {
 pub struct StageModel {
     /// Geometry of the mesh pair (the same for every star).
     pub mesh: MeshGeometry,
-    /// Mean mesh stiffness k [N/m].
+    /// Mean mesh stiffness k [N/m] (the value given, or computed from the geometry).
     pub stiffness_n_per_m: f64,
+    /// Where the mean stiffness came from.
+    pub stiffness_mean: super::StiffnessMean,
+    /// The gear pair as the stiffness models see it (material, bores, rack tip radius).
+    pub pair: crate::mesh::potential_energy::GearPair,
+    /// Nominal line load F_t/b at the reference circle from the input torque [N/mm] (ISO's load
+    /// correction).
+    pub line_load_n_per_mm: f64,
+    /// ISO reading of the ring's virtual tooth number.
+    pub iso_internal_reading: super::InternalReading,
     /// Mesh damping c [N·s/m].
     pub damping_ns_per_m: f64,
     /// Axial sign χ = ±1.

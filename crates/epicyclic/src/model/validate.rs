@@ -118,9 +118,25 @@ impl TrainSpec {
             &mut warnings,
         )?;
         self.check_star_spacing(&star_angles_rad, a1, &p1, &p2)?;
+        let material = self.gear_material()?;
+        let loads = self.line_loads_n_per_mm(n, [&mesh1, &mesh2]);
         let stages = [
-            self.stage_model("stage1", &self.stage1, mesh1, n)?,
-            self.stage_model("stage2", &self.stage2, mesh2, n)?,
+            self.stage_model(
+                "stage1",
+                &self.stage1,
+                self.gear_pair(mesh1, material),
+                n,
+                loads[0],
+                &mut warnings,
+            )?,
+            self.stage_model(
+                "stage2",
+                &self.stage2,
+                self.gear_pair(mesh2, material),
+                n,
+                loads[1],
+                &mut warnings,
+            )?,
         ];
         let bodies = self.bodies(n, [ring, sun, p1, p2], [b1, b2])?;
         let [ring_b, sun_b, p1_list, p2_list] = bodies;
@@ -334,23 +350,28 @@ impl TrainSpec {
         &self,
         stage: &str,
         s: &StageSpec,
-        mesh: MeshGeometry,
+        pair: crate::mesh::potential_energy::GearPair,
         n: usize,
+        line_load_n_per_mm: f64,
+        warnings: &mut Vec<String>,
     ) -> Result<StageModel, ModelError> {
         let extra = per_star(&format!("{stage}.extra_error_um"), &s.extra_error_um, n)?;
         for (i, v) in extra.iter().enumerate() {
             finite(&format!("{stage}.extra_error_um[{i}]"), *v, "µm")?;
         }
+        let resolved =
+            super::stiffness::resolve(stage, s, &pair, line_load_n_per_mm, self.material.bore_ratio)?;
+        warnings.extend(resolved.warnings);
         Ok(StageModel {
             law: mesh_law(stage, &s.law)?,
-            stiffness_model: s.stiffness_model,
+            stiffness_model: resolved.model,
             phase_offset: finite(&format!("{stage}.mesh_phase_offset"), s.mesh_phase_offset, "cycles")?,
-            mesh,
-            stiffness_n_per_m: positive(
-                &format!("{stage}.mesh_stiffness_n_per_m"),
-                s.mesh_stiffness_n_per_m,
-                "N/m",
-            )?,
+            mesh: pair.mesh,
+            stiffness_n_per_m: resolved.mean_n_per_m,
+            stiffness_mean: s.stiffness_mean,
+            pair,
+            line_load_n_per_mm,
+            iso_internal_reading: s.iso_internal_reading,
             damping_ns_per_m: non_negative(
                 &format!("{stage}.mesh_damping_ns_per_m"),
                 s.mesh_damping_ns_per_m,

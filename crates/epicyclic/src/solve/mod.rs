@@ -7,12 +7,14 @@ mod hht;
 mod integrate;
 mod observer;
 mod periodic;
+mod periodic_tv;
 mod statics;
 
 pub use integrate::{simulate, IntegrationError, Method, RunOutcome, RunStats, SimConfig, StopReason};
 pub(crate) use integrate::{SampleSource, SecondOrder};
 pub use observer::{Decimate, Flow, NullObserver, Observer, Sample, Trajectory};
 pub use periodic::{HarmonicResponse, PeriodicSolution};
+pub use periodic_tv::{mesh_period_s, TimeVaryingPeriodic};
 pub use statics::StaticSolution;
 
 /// Errors of the solution layer.

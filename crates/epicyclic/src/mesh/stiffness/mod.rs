@@ -9,9 +9,23 @@
 //! * Contact-line length (§6.4): L(τ)/L̄, the total length of the contact lines
 //!   `ξ = (τ + j) p_bt − ζ tan β_b` inside the plane of action [0, g_α] × [0, b], with
 //!   L̄ = ε_α b / cos β_b.
+//! * Potential energy (STIFFNESS.md §3): k(τ)/k̄ from the pair stiffness of both teeth along the
+//!   path ([`potential_energy`]), carried to the solvers as a [`PathStiffness`].
+//!
+//! The mean k̄ itself can come from ISO 6336-1 Method B ([`iso6336`]) or the potential-energy
+//! method; the model layer chooses (`stiffness_mean`).
 
-/// Which stiffness model a mesh uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
+pub mod iso6336;
+pub mod potential_energy;
+mod shape;
+
+pub use shape::{PathStiffness, SHAPE_NODES};
+
+/// Which stiffness model (the shape of k(τ)/k̄) a mesh uses.
+// `PathTable` is a 4 KB fixed-size table on purpose: the enum and `StiffnessVariation` stay `Copy`
+// (no heap, shared by the solvers' hot loops, relied on by existing tests).
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize, Default)]
 pub enum StiffnessModel {
     /// k = k̄ (the paper's model).
     #[default]
@@ -20,6 +34,12 @@ pub enum StiffnessModel {
     Rectangular,
     /// Proportional to the total contact-line length of the helical mesh.
     ContactLine,
+    /// The potential-energy shape of the drive flank (STIFFNESS.md §3), computed from the gear
+    /// geometry when the model is validated (which replaces it by [`StiffnessModel::PathTable`]).
+    PotentialEnergy,
+    /// A computed potential-energy shape (never read from a model file).
+    #[serde(skip_deserializing)]
+    PathTable(PathStiffness),
 }
 
 /// Everything a mesh needs to evaluate its stiffness factor.
@@ -83,6 +103,10 @@ impl StiffnessVariation {
                     self.base_helix_rad,
                 ) / mean
             }
+            StiffnessModel::PathTable(shape) => shape.factor(tau),
+            // validation always replaces the request by the computed table; an unvalidated
+            // request has no geometry and falls back to the constant factor
+            StiffnessModel::PotentialEnergy => 1.0,
         }
     }
 }
