@@ -18,6 +18,7 @@ mod paper;
 mod plot;
 mod run_cmd;
 mod simulate_cmd;
+mod stiffness_cmd;
 mod sweep;
 mod sweep_plot;
 mod verify;
@@ -51,6 +52,9 @@ enum Command {
     Paper(paper::PaperArgs),
     /// Natural frequencies, mode classes and the resonance map.
     Modes(modes::ModesArgs),
+    /// Mesh stiffness from geometry: ISO 6336-1 Method B and the potential-energy k(τ), per flank,
+    /// for the model's meshes or one gear pair (--pair FILE).
+    Stiffness(stiffness_cmd::StiffnessArgs),
     /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
     ExportSystem(export::ExportArgs),
     /// Tolerance Monte Carlo: the LSC distribution over built gearboxes, against K_γ.
@@ -77,6 +81,7 @@ fn main() {
         Command::ExportSystem(args) => export::run(&args),
         Command::Mc(args) => mc::run(&args),
         Command::McDesign(args) => mc_design::run(&args),
+        Command::Stiffness(args) => stiffness_cmd::run(&args),
     };
     if let Err(err) = result {
         // `epicyclic run | head` closes the pipe early: that is not an error of ours

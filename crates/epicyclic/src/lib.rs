@@ -31,3 +31,5 @@ mod run;
 mod run_request;
 pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};
 pub use run_request::{method_label, SimulationRequest};
+mod run_tv;
+pub use run_tv::{TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD};

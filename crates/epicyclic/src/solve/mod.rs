@@ -8,6 +8,7 @@ mod integrate;
 mod model;
 mod observer;
 mod periodic;
+mod periodic_tv;
 mod statics;
 
 pub(crate) use integrate::SampleSource;
@@ -18,6 +19,7 @@ pub use integrate::{
 pub(crate) use model::{LowRank, SecondOrder};
 pub use observer::{Decimate, Flow, NullObserver, Observer, Sample, Trajectory};
 pub use periodic::{HarmonicResponse, PeriodicSolution};
+pub use periodic_tv::{mesh_period_s, TimeVaryingPeriodic};
 pub use statics::StaticSolution;
 
 /// Errors of the solution layer.
