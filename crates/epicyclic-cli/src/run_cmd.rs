@@ -50,13 +50,13 @@ struct Outcome<'a> {
 /// over the mesh period (`TimeVaryingRun`) for linear meshes with time-varying stiffness.
 pub fn run(args: &RunArgs) -> Result<()> {
     let (spec, train) = args.model.load()?;
-    if !train.is_linear_time_invariant() && train.stages.iter().all(|s| s.law.is_linear()) {
+    if train.is_linear_time_periodic() {
         let run = epicyclic::TimeVaryingRun::new(&spec, epicyclic::DEFAULT_STEPS_PER_MESH_PERIOD)
             .context("periodic solution with time-varying stiffness")?;
         return report(
             args,
             &Outcome {
-                method: "periodic steady state, time-varying stiffness (monodromy shooting)",
+                method: epicyclic::summary::TIME_VARYING_METHOD,
                 plot_suffix: "periodic, time-varying stiffness",
                 train: &run.train,
                 system: &run.system,

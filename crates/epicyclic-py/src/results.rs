@@ -10,7 +10,10 @@ use epicyclic::modal::ModalAnalysis;
 use epicyclic::model::{InitialState, IntegratorKind};
 use epicyclic::solve::{Flow, Observer, Sample};
 use epicyclic::summary::RunSummary;
-use epicyclic::{PeriodicRun, RunOptions, SimulationRequest, SimulationRun};
+use epicyclic::model::TrainSpec;
+use epicyclic::{
+    PeriodicRun, RunOptions, SimulationRequest, SimulationRun, TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD,
+};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -89,6 +92,10 @@ pub fn run<'py>(
         ));
     }
     let spec = spec(model)?;
+    let train = spec.validate().map_err(from_model)?;
+    if train.is_linear_time_periodic() {
+        return run_time_varying(py, &spec, label);
+    }
     let options = RunOptions { samples_per_fastest_period };
     let started = Instant::now();
     let run = py
@@ -96,6 +103,26 @@ pub fn run<'py>(
         .map_err(|e| from_pipeline(e, "exact periodic solution"))?;
     let wall_time_s = started.elapsed().as_secs_f64();
     let summary = RunSummary::periodic(label, &run);
+    let out = PyDict::new(py);
+    out.set_item("summary_json", summary_json(&summary)?)?;
+    out.set_item("times_s", vector(py, run.times_s.clone()))?;
+    out.set_item("mesh_forces_n", matrix(py, &run.mesh_forces_n, run.system.meshes.len())?)?;
+    out.set_item("period_s", run.solution.period_s)?;
+    out.set_item("wall_time_s", wall_time_s)?;
+    put_names(&out, &run.system)?;
+    put_sharing(py, &out, &run.sharing)?;
+    Ok(out)
+}
+
+/// The periodic steady state of a linear model with time-varying mesh stiffness (monodromy
+/// shooting, as `epicyclic run` does for such a model).
+fn run_time_varying<'py>(py: Python<'py>, spec: &TrainSpec, label: String) -> PyResult<Bound<'py, PyDict>> {
+    let started = Instant::now();
+    let run = py
+        .detach(|| TimeVaryingRun::new(spec, DEFAULT_STEPS_PER_MESH_PERIOD))
+        .map_err(|e| from_pipeline(e, "periodic solution with time-varying stiffness"))?;
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let summary = RunSummary::time_varying(label, &run);
     let out = PyDict::new(py);
     out.set_item("summary_json", summary_json(&summary)?)?;
     out.set_item("times_s", vector(py, run.times_s.clone()))?;

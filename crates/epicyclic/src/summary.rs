@@ -6,8 +6,12 @@
 use crate::analysis::LoadSharing;
 use crate::model::GearTrain;
 use crate::solve::RunOutcome;
-use crate::{method_label, PeriodicRun, SimulationRun};
+use crate::{method_label, PeriodicRun, SimulationRun, TimeVaryingRun};
 use serde::Serialize;
+
+/// The method named in the summary of a [`TimeVaryingRun`].
+pub const TIME_VARYING_METHOD: &str =
+    "periodic steady state, time-varying stiffness (monodromy shooting)";
 
 /// Machine-readable summary of one run.
 #[derive(Debug, Clone, Serialize)]
@@ -72,6 +76,20 @@ impl<'a> RunSummary<'a> {
         Self::new(
             model,
             "exact periodic steady state",
+            &run.train,
+            Ok(sharing),
+            sharing.window_s,
+            run.times_s.len(),
+        )
+    }
+
+    /// The summary of a periodic run with time-varying stiffness (`epicyclic run` on a linear
+    /// model whose mesh stiffness varies with the mesh cycle).
+    pub fn time_varying(model: String, run: &'a TimeVaryingRun) -> Self {
+        let sharing = &run.sharing;
+        Self::new(
+            model,
+            TIME_VARYING_METHOD,
             &run.train,
             Ok(sharing),
             sharing.window_s,

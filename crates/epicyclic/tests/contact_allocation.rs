@@ -37,6 +37,10 @@ fn contact_model_hht_allocates_nothing_per_step() {
     // the ADAMS start-up: contacts enter during the ramp, IMPACT law, stiff motion driver
     let model =
         ContactModel::new(&preset("adams-paper").and_then(|s| s.validate()).expect("valid")).expect("model");
+    // A first run pays one-time lazy initialisations of the process (the counter is global, and
+    // their count varies from run to run); they are not per step, so they are left out of the
+    // comparison.
+    allocations_of(&model, 0.004);
     let short = allocations_of(&model, 0.004);
     let long = allocations_of(&model, 0.008);
     assert_eq!(short, long, "{short} allocations for 4 ms, {long} for 8 ms");

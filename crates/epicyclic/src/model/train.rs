@@ -222,6 +222,15 @@ impl GearTrain {
             && self.torque_ramp_s.is_none()
     }
 
+    /// True when the model is linear with a time-varying (mesh-periodic) stiffness at constant
+    /// speed and load: its periodic steady state exists and `TimeVaryingRun` finds it by shooting.
+    pub fn is_linear_time_periodic(&self) -> bool {
+        !self.is_linear_time_invariant()
+            && self.stages.iter().all(|s| s.law.is_linear())
+            && self.speed_ramp_s.is_none()
+            && self.torque_ramp_s.is_none()
+    }
+
     /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].
     pub fn ideal_output_torque_nm(&self) -> f64 {
         let (n, d) = self.sun_speed_ratio();
