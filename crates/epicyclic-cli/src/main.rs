@@ -1,7 +1,8 @@
 //! `epicyclic`: the command-line front end. Parses arguments, loads models, runs the library and
-//! writes tables, CSV and JSON. Exit code 2 means bad input (with a message naming the field);
-//! exit code 1 means a failure while running.
+//! writes tables, CSV and JSON. Exit codes: [`exit`] (0 success, 2 unusable input or model,
+//! 1 internal or numerical failure).
 
+mod exit;
 mod export;
 mod history_plot;
 mod input;
@@ -19,7 +20,7 @@ use clap::{Parser, Subcommand};
 
 /// Dynamic load sharing of star gear trains with asymmetric helical teeth.
 #[derive(Parser)]
-#[command(name = "epicyclic", version, about, long_about = None)]
+#[command(name = "epicyclic", version, about, long_about = None, after_help = exit::HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -74,7 +75,6 @@ fn main() {
             std::process::exit(0);
         }
         eprintln!("error: {err:#}");
-        let code = if err.chain().any(|c| c.is::<input::InputError>()) { 2 } else { 1 };
-        std::process::exit(code);
+        std::process::exit(exit::code(&err));
     }
 }

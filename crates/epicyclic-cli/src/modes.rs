@@ -522,8 +522,9 @@ mod tests {
 
     #[test]
     fn modes_command_writes_shapes_crossings_and_the_resonance_map() {
-        let dir = std::env::temp_dir().join(format!("epicyclic-modes-test-{}", std::process::id()));
-        run(&args(Some(dir.clone()), Some(8), None)).expect("modes runs");
+        let tmp = tempfile::Builder::new().prefix("epicyclic-modes-test-").tempdir().expect("temp dir");
+        let dir = tmp.path();
+        run(&args(Some(dir.to_path_buf()), Some(8), None)).expect("modes runs");
         for file in [
             "modes.json",
             "modes.csv",
@@ -542,7 +543,6 @@ mod tests {
         assert!((json["modes"][0]["frequency_hz"].as_f64().unwrap_or(0.0) - 1594.47).abs() < 0.01);
         let shapes = std::fs::read_to_string(dir.join("mode_shapes.csv")).expect("read");
         assert_eq!(shapes.lines().count(), 33, "header + one row per DOF");
-        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

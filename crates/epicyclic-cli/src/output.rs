@@ -32,8 +32,8 @@ pub struct Summary<'a> {
     pub solver: Option<epicyclic::solve::RunOutcome>,
     /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].
     pub ideal_output_torque_nm: f64,
-    /// Validation warnings.
-    pub warnings: &'a [String],
+    /// Validation warnings and validity warnings on the results.
+    pub warnings: Vec<String>,
 }
 
 impl<'a> Summary<'a> {
@@ -61,8 +61,16 @@ impl<'a> Summary<'a> {
             sharing_error,
             solver: None,
             ideal_output_torque_nm: train.ideal_output_torque_nm(),
-            warnings: &train.warnings,
+            warnings: train.warnings.clone(),
         }
+    }
+
+    /// Adds validity warnings on the results, also printing them on stderr.
+    pub fn warn(&mut self, warnings: Vec<String>) {
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
+        self.warnings.extend(warnings);
     }
 
     /// The summary as pretty JSON.
@@ -130,7 +138,7 @@ impl<'a> Summary<'a> {
             "\noutput torque (mean, from the sun meshes): {:.3} N·m   ideal T_in·z_p1·z_S/(z_I·z_p2): {:.3} N·m",
             sharing.mean_output_torque_nm, self.ideal_output_torque_nm
         )?;
-        for w in self.warnings {
+        for w in &self.warnings {
             writeln!(out, "warning: {w}")?;
         }
         Ok(())

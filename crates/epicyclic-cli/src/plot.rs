@@ -380,8 +380,8 @@ mod tests {
 
     #[test]
     fn a_chart_is_written_as_png_and_svg_with_the_embedded_font() {
-        let dir = std::env::temp_dir().join(format!("epicyclic-plot-test-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
+        let tmp = tempfile::Builder::new().prefix("epicyclic-plot-test-").tempdir().expect("temp dir");
+        let dir = tmp.path();
         let mut chart =
             LineChart::new("test", Axis::new("time", "s"), Axis::new("force", "kN").with_range(0.0, 0.0));
         chart.push(Series::line("a", vec![(0.0, 1.0), (1.0, 2.0)]));
@@ -396,6 +396,5 @@ mod tests {
         for text in ["time [s]", "force [kN]", "start", "mean", "test"] {
             assert!(svg_text.contains(text), "{text} missing from the SVG");
         }
-        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -40,7 +40,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let (spec, _) = args.model.load()?;
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
     let run = PeriodicRun::with_options(&spec, options).context("exact periodic solution")?;
-    let summary = Summary::new(
+    let mut summary = Summary::new(
         args.model.label(),
         "exact periodic steady state",
         &run.train,
@@ -48,6 +48,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         run.sharing.window_s,
         run.times_s.len(),
     );
+    summary.warn(epicyclic::validity::tension_warnings(&run.system, &run.sharing));
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
         write_time_series(&dir.join("timeseries.csv"), &run.system, &run.times_s, &run.mesh_forces_n)?;

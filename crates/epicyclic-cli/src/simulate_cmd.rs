@@ -196,6 +196,9 @@ fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
         count,
     );
     summary.solver = Some(run.outcome);
+    if let Ok(sharing) = &run.sharing {
+        summary.warn(epicyclic::validity::tension_warnings(&run.system, sharing));
+    }
     let plot = args.plot.then(|| History {
         system: &run.system,
         label: format!("{} ({})", args.model.label(), summary.method),

@@ -364,7 +364,9 @@ pub fn dynamic(spec: &TrainSpec, label: &str) -> Result<DynamicCase> {
         expected,
     );
     let nominal = [lumped.system.stages[0].nominal_force_n, lumped.system.stages[1].nominal_force_n];
-    let (settled_s, overshoot_ratio) = start_up(&run.samples, nominal);
+    let per_mesh: Vec<f64> =
+        lumped.system.meshes.iter().map(|m| lumped.system.stages[m.stage].nominal_force_n).collect();
+    let (settled_s, overshoot_ratio) = start_up(&run.samples, &per_mesh);
     Ok(DynamicCase {
         label: label.to_string(),
         comparison,
@@ -376,10 +378,10 @@ pub fn dynamic(spec: &TrainSpec, label: &str) -> Result<DynamicCase> {
 }
 
 /// §9.3 start-up measures: the time after which every mesh stays at ≥ 95 % of F̄, and the largest
-/// drive force of the first 20 ms over the largest after it.
-fn start_up(samples: &[ContactSample], nominal: [f64; 2]) -> (f64, f64) {
-    let below =
-        |s: &ContactSample| s.meshes.iter().enumerate().any(|(m, o)| o.drive_force_n < 0.95 * nominal[m / 3]);
+/// drive force of the first 20 ms over the largest after it. `nominal` holds F̄ of each mesh's
+/// stage, in mesh order (any number of stars).
+fn start_up(samples: &[ContactSample], nominal: &[f64]) -> (f64, f64) {
+    let below = |s: &ContactSample| s.meshes.iter().zip(nominal).any(|(o, &f)| o.drive_force_n < 0.95 * f);
     let settled =
         samples.iter().rposition(below).and_then(|i| samples.get(i + 1)).map_or(f64::INFINITY, |s| s.t_s);
     let peak = |early: bool| {

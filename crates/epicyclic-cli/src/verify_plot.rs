@@ -8,9 +8,15 @@ use anyhow::Result;
 use epicyclic::contact::ContactSample;
 use std::path::{Path, PathBuf};
 
+/// Stars per stage of a row of mesh forces (stage 1's meshes, then stage 2's).
+fn stars(row: &[f64]) -> usize {
+    row.len() / 2
+}
+
 fn lsc(row: &[f64], stage: usize, star: usize) -> f64 {
-    let s: f64 = row[3 * stage..3 * stage + 3].iter().sum();
-    3.0 * row[3 * stage + star] / s
+    let n = stars(row);
+    let s: f64 = row[n * stage..n * stage + n].iter().sum();
+    n as f64 * row[n * stage + star] / s
 }
 
 fn drive_rows(samples: &[ContactSample]) -> Vec<(f64, Vec<f64>)> {
@@ -29,8 +35,9 @@ pub fn adams_figures(dir: &Path, cases: &[DynamicCase]) -> Result<Vec<PathBuf>> 
         );
         for case in cases {
             let rows = drive_rows(&case.contact_samples);
-            for star in 0..3 {
-                let pts = rows.iter().map(|(t, r)| (*t, r[3 * stage + star] / 1e3)).collect();
+            let n = rows.first().map_or(0, |(_, r)| stars(r));
+            for star in 0..n {
+                let pts = rows.iter().map(|(t, r)| (*t, r[n * stage + star] / 1e3)).collect();
                 let s = Series::line(&format!("{}, star {}", case.label, star + 1), pts);
                 chart.push(if case.label.starts_with("sym") { s.dashed() } else { s });
             }
@@ -46,8 +53,9 @@ pub fn adams_figures(dir: &Path, cases: &[DynamicCase]) -> Result<Vec<PathBuf>> 
         );
         let rows: Vec<(f64, Vec<f64>)> =
             drive_rows(&case.contact_samples).into_iter().filter(|(t, _)| *t >= 0.02).collect();
+        let n = rows.first().map_or(0, |(_, r)| stars(r));
         for stage in 0..2 {
-            for star in 0..3 {
+            for star in 0..n {
                 let pts = rows.iter().map(|(t, r)| (*t, lsc(r, stage, star))).collect();
                 let s = Series::line(&format!("stage {}, star {}", stage + 1, star + 1), pts);
                 chart.push(if stage == 1 { s.dashed() } else { s });
@@ -68,7 +76,8 @@ pub fn comparison_figure(dir: &Path, stem: &str, c: &Comparison) -> Result<Vec<P
         Axis::new("load-sharing coefficient", "–"),
     );
     for (side, dashed) in [(&c.lumped, true), (&c.contact, false)] {
-        for star in 0..3 {
+        let n = side.forces.first().map_or(0, |r| stars(r));
+        for star in 0..n {
             let pts = side.times.iter().zip(&side.forces).map(|(t, r)| (*t, lsc(r, 0, star))).collect();
             let name = format!("{}, star {}", if dashed { "lumped" } else { "contact" }, star + 1);
             let s = Series::line(&name, pts);

@@ -92,9 +92,10 @@ fn differences(out: &mut String, c: &Comparison) {
 /// Peak-to-peak of the stage-1 drive forces over the window relative to their mean, and the
 /// range [min, max] [N].
 fn fluctuation(side: &Side) -> (f64, f64, f64) {
-    let f = side.forces.iter().flat_map(|r| r[..3].iter().copied());
+    let n = side.sharing.stages[0].mean_force_n.len();
+    let f = side.forces.iter().flat_map(|r| r[..n].iter().copied());
     let (lo, hi) = f.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    let mean = side.sharing.stages[0].mean_force_n.iter().sum::<f64>() / 3.0;
+    let mean = side.sharing.stages[0].mean_force_n.iter().sum::<f64>() / n as f64;
     ((hi - lo) / mean, lo, hi)
 }
 

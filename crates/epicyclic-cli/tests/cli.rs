@@ -65,8 +65,9 @@ fn five_stars_exit_with_code_2_naming_the_field() {
 
 #[test]
 fn unknown_toml_key_exits_with_code_2_naming_the_key() {
-    let dir = std::env::temp_dir().join(format!("epicyclic-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let tmp = common::scratch_dir("epicyclic-cli-test-");
+    let dir = tmp.path();
+    std::fs::create_dir_all(dir).expect("temp dir");
     let path = dir.join("bad.toml");
     std::fs::write(&path, "stars = 3\n[stage1]\nface_widht_mm = 80\n").expect("write");
     assert_bad_input(&["run", path.to_str().expect("utf-8 path")], "face_widht_mm");
@@ -76,8 +77,9 @@ fn unknown_toml_key_exits_with_code_2_naming_the_key() {
 
 #[test]
 fn show_model_output_runs_to_the_same_result() {
-    let dir = std::env::temp_dir().join(format!("epicyclic-show-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let tmp = common::scratch_dir("epicyclic-show-");
+    let dir = tmp.path();
+    std::fs::create_dir_all(dir).expect("temp dir");
     let o = epicyclic(&["show-model", "--preset", "paper-compat"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let path = dir.join("resolved.toml");
@@ -91,7 +93,8 @@ fn show_model_output_runs_to_the_same_result() {
 
 #[test]
 fn out_directory_gets_time_series_and_summary() {
-    let dir = std::env::temp_dir().join(format!("epicyclic-out-{}", std::process::id()));
+    let tmp = common::scratch_dir("epicyclic-out-");
+    let dir = tmp.path();
     let o = epicyclic(&["run", "--out", dir.to_str().expect("path")]);
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv written");
@@ -114,7 +117,8 @@ fn presets_are_listed() {
 
 #[test]
 fn simulate_adams_verification_runs_to_the_end_and_streams_the_time_series() {
-    let dir = std::env::temp_dir().join(format!("epicyclic-adams-{}", std::process::id()));
+    let tmp = common::scratch_dir("epicyclic-adams-");
+    let dir = tmp.path();
     let o = epicyclic(&["simulate", "--preset", "adams-verification", "--out", dir.to_str().expect("path")]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
@@ -149,7 +153,8 @@ fn unstable_explicit_run_exits_with_a_message_naming_time_and_dof() {
 
 #[test]
 fn export_system_writes_matrices_and_mesh_vectors() {
-    let path = std::env::temp_dir().join(format!("epicyclic-export-{}.json", std::process::id()));
+    let tmp = common::scratch_dir("epicyclic-export-");
+    let path = tmp.path().join("system.json");
     let o = epicyclic(&["export-system", "--out", path.to_str().expect("path")]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value =
@@ -162,7 +167,8 @@ fn export_system_writes_matrices_and_mesh_vectors() {
 
 #[test]
 fn decimated_time_series_keeps_every_kth_sample() {
-    let dir = std::env::temp_dir().join(format!("epicyclic-decimate-{}", std::process::id()));
+    let tmp = common::scratch_dir("epicyclic-decimate-");
+    let dir = tmp.path();
     let o = epicyclic(&[
         "simulate",
         "--t-end",

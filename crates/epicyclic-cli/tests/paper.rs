@@ -13,8 +13,9 @@ fn run_paper(dir: &std::path::Path) {
 
 #[test]
 fn committed_reproduction_report_matches_the_code_and_o21_holds() {
-    let dir = std::env::temp_dir().join(format!("epicyclic-paper-{}", std::process::id()));
-    run_paper(&dir);
+    let tmp = tempfile::Builder::new().prefix("epicyclic-paper-").tempdir().expect("a temp dir");
+    let dir = tmp.path();
+    run_paper(dir);
     let fresh = std::fs::read_to_string(dir.join("REPORT.md")).expect("REPORT.md written");
     let committed_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/reproduction.md");
     let committed = std::fs::read_to_string(committed_path).expect("docs/reproduction.md exists");

@@ -4,16 +4,13 @@
 
 mod common;
 use common::{epicyclic, stderr, stdout};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 /// A fresh, empty directory for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("epicyclic-sweep-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+fn scratch(name: &str) -> tempfile::TempDir {
+    common::scratch_dir(&format!("epicyclic-sweep-test-{name}-"))
 }
 
 /// Runs a sweep of `params` into `out` with extra arguments; asserts success.
@@ -61,7 +58,8 @@ const SMALL: [&str; 2] =
 
 #[test]
 fn sweep_stopped_by_max_runs_then_resumed_gives_the_rows_of_an_uninterrupted_run() {
-    let dir = scratch("max-runs");
+    let tmp = scratch("max-runs");
+    let dir = tmp.path();
     let (reference, staged) = (dir.join("reference"), dir.join("staged"));
     sweep(&SMALL, &reference, &[]);
     let first = sweep(&SMALL, &staged, &["--max-runs", "5"]);
@@ -79,7 +77,6 @@ fn sweep_stopped_by_max_runs_then_resumed_gives_the_rows_of_an_uninterrupted_run
     let again = sweep(&SMALL, &staged, &[]);
     assert_eq!(computed_now(&again), 0);
     assert_same_files(&reference, &staged);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -89,7 +86,8 @@ fn sweep_killed_part_way_then_resumed_gives_the_rows_of_an_uninterrupted_run() {
     let angle = format!("stage1.drive_pressure_angle_deg=20:34:{count}");
     let params = [angle.as_str(), "errors.small_star.eccentricity_um=[6,0,0],[12,3,0],[0,6,6],[3,3,9]"];
     let total: usize = count.parse::<usize>().expect("count") * 4;
-    let dir = scratch("kill");
+    let tmp = scratch("kill");
+    let dir = tmp.path();
     let (reference, killed) = (dir.join("reference"), dir.join("killed"));
     sweep(&params, &reference, &[]);
 
@@ -124,17 +122,16 @@ fn sweep_killed_part_way_then_resumed_gives_the_rows_of_an_uninterrupted_run() {
     assert!(stdout(&resumed).contains(&format!("{kept} from an earlier run")), "{}", stdout(&resumed));
     assert_eq!(computed_now(&resumed), total - kept);
     assert_same_files(&reference, &killed);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn one_thread_and_two_threads_give_byte_identical_files() {
-    let dir = scratch("threads");
+    let tmp = scratch("threads");
+    let dir = tmp.path();
     let (one, two) = (dir.join("one"), dir.join("two"));
     sweep(&SMALL, &one, &["--threads", "1"]);
     sweep(&SMALL, &two, &["--threads", "2"]);
     assert_same_files(&one, &two);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn assert_bad_input(args: &[&str], needle: &str) {
@@ -146,7 +143,8 @@ fn assert_bad_input(args: &[&str], needle: &str) {
 
 #[test]
 fn unknown_param_path_exits_with_code_2_naming_the_path() {
-    let dir = scratch("bad-path");
+    let tmp = scratch("bad-path");
+    let dir = tmp.path();
     let out = dir.join("out");
     let out = out.to_str().expect("utf-8");
     assert_bad_input(
@@ -154,12 +152,12 @@ fn unknown_param_path_exits_with_code_2_naming_the_path() {
         "stage1.pressure_angle",
     );
     assert_bad_input(&["sweep", "--param", "stage9.drive_pressure_angle_deg=20,30", "--out", out], "stage9");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn malformed_param_exits_with_code_2_quoting_it() {
-    let dir = scratch("bad-syntax");
+    let tmp = scratch("bad-syntax");
+    let dir = tmp.path();
     let out = dir.join("out");
     let out = out.to_str().expect("utf-8");
     for param in [
@@ -171,12 +169,12 @@ fn malformed_param_exits_with_code_2_quoting_it() {
     }
     // a range gives floats: an integer field says to use a list
     assert_bad_input(&["sweep", "--param", "teeth.sun=40:44:3", "--out", out], "teeth.sun=40,42,44");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn resuming_a_directory_made_by_a_different_sweep_exits_with_code_2() {
-    let dir = scratch("different");
+    let tmp = scratch("different");
+    let dir = tmp.path();
     let out = dir.join("out");
     sweep(&["stage1.drive_pressure_angle_deg=20,30"], &out, &[]);
     let before = read(&out.join("sweep.csv"));
@@ -200,12 +198,12 @@ fn resuming_a_directory_made_by_a_different_sweep_exits_with_code_2() {
     std::fs::write(foreign.join("sweep.csv"), "a,b\n1,2\n").expect("write");
     let foreign_text = foreign.to_str().expect("utf-8");
     assert_bad_input(&["sweep", "--param", "stars=3", "--out", foreign_text], "sweep.json");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn failing_point_records_its_error_and_the_sweep_finishes() {
-    let dir = scratch("failing");
+    let tmp = scratch("failing");
+    let dir = tmp.path();
     let out = dir.join("out");
     let o = sweep(&["stage2.drive_pressure_angle_deg=20,50,30"], &out, &[]);
     assert!(stdout(&o).contains("1 failed"), "{}", stdout(&o));
@@ -220,12 +218,12 @@ fn failing_point_records_its_error_and_the_sweep_finishes() {
     assert!(rows[1][col("error")].contains("stage2.drive_pressure_angle_deg"), "{:?}", &rows[1]);
     assert_eq!(&rows[1][col("stage1_lsc")], "");
     assert!(rows[2][col("stage1_lsc")].parse::<f64>().is_ok());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn o21_pressure_angle_sweep_gives_the_model_md_lsc_and_a_smooth_decrease() {
-    let dir = scratch("o21");
+    let tmp = scratch("o21");
+    let dir = tmp.path();
     let out = dir.join("out");
     let o = sweep(&["stage1.drive_pressure_angle_deg=20:34:8"], &out, &[]);
     let text = String::from_utf8(read(&out.join("sweep.csv"))).expect("utf-8");
@@ -254,7 +252,6 @@ fn o21_pressure_angle_sweep_gives_the_model_md_lsc_and_a_smooth_decrease() {
     // the summary table shows the same numbers
     assert!(stdout(&o).contains("1.307679"), "{}", stdout(&o));
     assert!(stdout(&o).contains("sweep.csv"), "{}", stdout(&o));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[cfg(feature = "parquet")]
@@ -262,7 +259,8 @@ fn o21_pressure_angle_sweep_gives_the_model_md_lsc_and_a_smooth_decrease() {
 fn parquet_table_holds_exactly_the_csv_rows() {
     use parquet::file::reader::{FileReader, SerializedFileReader};
     use parquet::record::Field;
-    let dir = scratch("parquet");
+    let tmp = scratch("parquet");
+    let dir = tmp.path();
     let out = dir.join("out");
     sweep(&["stage2.drive_pressure_angle_deg=20,50", "anchor=SunAnchored,PaperCompat"], &out, &[]);
     let text = String::from_utf8(read(&out.join("sweep.csv"))).expect("utf-8");
@@ -293,5 +291,4 @@ fn parquet_table_holds_exactly_the_csv_rows() {
         n += 1;
     }
     assert_eq!(n, csv_rows.len());
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,12 +2,9 @@
 
 mod common;
 use common::{epicyclic, stderr, stdout};
-use std::path::PathBuf;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("epicyclic-verify-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+fn temp_dir(name: &str) -> tempfile::TempDir {
+    common::scratch_dir(&format!("epicyclic-verify-{name}-"))
 }
 
 /// The bold stage-LSC pair (lumped, contact) of every `| stage … | all |` row of a section.
@@ -80,7 +77,8 @@ fn verify_json_carries_both_comparisons() {
 // (F₁ 430.6–463.8 kN, 7.4 % p-p; symmetric 406.7–422.5 kN, 3.8 %).
 #[test]
 fn adams_paper_verify_writes_the_figure_analogues() {
-    let dir = temp_dir("adams");
+    let tmp = temp_dir("adams");
+    let dir = tmp.path();
     let o = epicyclic(&["verify", "--preset", "adams-paper", "--out", dir.to_str().expect("path"), "--plot"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
@@ -103,13 +101,13 @@ fn adams_paper_verify_writes_the_figure_analogues() {
         }
     }
     assert!(dir.join("verify.json").exists() && dir.join("verify.md").exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn committed_verification_report_is_up_to_date() {
-    let dir = temp_dir("report");
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let tmp = temp_dir("report");
+    let dir = tmp.path();
+    std::fs::create_dir_all(dir).expect("temp dir");
     let path = dir.join("verification.md");
     let o = epicyclic(&["verify", "--report", path.to_str().expect("path")]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -121,7 +119,6 @@ fn committed_verification_report_is_up_to_date() {
         "docs/verification.md is stale: regenerate it with `epicyclic verify --report docs/verification.md`"
     );
     assert!(fresh.contains("**not reproduced** — as CONTACT.md §9.3 expects"), "{fresh}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

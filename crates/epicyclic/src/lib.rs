@@ -18,6 +18,7 @@
 pub mod analysis;
 pub mod assembly;
 pub mod contact;
+pub mod diagnose;
 pub mod gear;
 pub mod math;
 pub mod mesh;
@@ -25,6 +26,7 @@ pub mod modal;
 pub mod model;
 pub mod solve;
 pub mod study;
+pub mod validity;
 
 mod run;
 pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};

@@ -169,10 +169,11 @@ pub struct System {
 /// Errors of the assembly layer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AssemblyError {
-    /// K is not positive definite: some motion meets no spring.
-    #[error("the stiffness matrix is not positive definite: {hint}")]
+    /// K is singular, indefinite or near-singular: some motion meets no spring, or the springs
+    /// span more than double precision can resolve ([`crate::diagnose`]).
+    #[error("{hint}")]
     Singular {
-        /// Which supports or anchors to check.
+        /// The diagnosis: the motion in words and the fields that would hold it.
         hint: String,
     },
 }

@@ -68,11 +68,7 @@ pub fn assemble(train: &GearTrain) -> Result<System, AssemblyError> {
         damping: Matrix::zeros(dofs, dofs),
     };
     system.rebuild_matrices();
-    if !crate::math::is_positive_definite(&system.stiffness) {
-        return Err(AssemblyError::Singular {
-            hint: "check that the axial supports and the torsional anchor are non-zero".into(),
-        });
-    }
+    crate::diagnose::check_stiffness(&system).map_err(|d| AssemblyError::Singular { hint: d.message })?;
     Ok(system)
 }
 

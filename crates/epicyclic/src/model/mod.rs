@@ -3,11 +3,13 @@
 //! Presets are data: [`preset`] returns a [`TrainSpec`]; the `paper` preset is also shipped as
 //! `examples/paper.toml` and parses to the identical model.
 
+mod number;
 mod overrides;
 mod spec;
 mod train;
 mod validate;
 
+pub use number::{human_list, human_number};
 pub use spec::*;
 pub use train::*;
 
@@ -136,7 +138,10 @@ impl TrainSpec {
     pub fn resolved(&self) -> Result<Self, ModelError> {
         let train = self.validate()?;
         let mut out = self.clone();
-        out.star_angles_deg = Some(train.star_angles_rad.iter().map(|a| a.to_degrees()).collect());
+        // the degrees as given (or the equal spacing in degrees), not a round trip through radians
+        let n = train.star_angles_rad.len();
+        out.star_angles_deg =
+            Some(self.star_angles_deg.clone().unwrap_or_else(|| validate::equal_star_angles_deg(n)));
         out.operating.load_torque_nm = Some(train.load_torque_nm);
         let fill = |b: &mut BodySpec, m: &BodyModel| {
             b.mass_kg = Some(m.mass.mass_kg);

@@ -5,6 +5,7 @@
 //! and §2.4: coaxial compound stars, no collision of neighbouring stars, involute at the ring tip,
 //! no tangency-point interference, positive tip thickness (below 0.25 m_n is a warning).
 
+use super::number::{human_list, human_number};
 use super::spec::*;
 use super::train::*;
 use super::ModelError;
@@ -17,11 +18,20 @@ fn invalid(path: &str, value: impl std::fmt::Display, expected: impl Into<String
     ModelError::Invalid { path: path.to_string(), value: value.to_string(), expected: expected.into() }
 }
 
+/// `v` with its unit, rounded as a person would write it (`30 deg`, `1e300 N/m`).
+fn with_unit(v: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        human_number(v)
+    } else {
+        format!("{} {unit}", human_number(v))
+    }
+}
+
 fn positive(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(invalid(path, format!("{v} {unit}"), "must be a finite number > 0"))
+        Err(invalid(path, with_unit(v, unit), "must be a finite number > 0"))
     }
 }
 
@@ -29,7 +39,7 @@ fn non_negative(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(invalid(path, format!("{v} {unit}"), "must be a finite number ≥ 0"))
+        Err(invalid(path, with_unit(v, unit), "must be a finite number ≥ 0"))
     }
 }
 
@@ -37,7 +47,7 @@ fn finite(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(invalid(path, format!("{v} {unit}"), "must be a finite number"))
+        Err(invalid(path, with_unit(v, unit), "must be a finite number"))
     }
 }
 
@@ -45,7 +55,11 @@ fn in_open_range(path: &str, v: f64, unit: &str, lo: f64, hi: f64) -> Result<f64
     if v.is_finite() && v > lo && v < hi {
         Ok(v)
     } else {
-        Err(invalid(path, format!("{v} {unit}"), format!("must lie strictly between {lo} and {hi}")))
+        Err(invalid(
+            path,
+            with_unit(v, unit),
+            format!("must lie strictly between {} and {}", human_number(lo), human_number(hi)),
+        ))
     }
 }
 
@@ -109,11 +123,13 @@ impl TrainSpec {
         let b2 = positive("stage2.face_width_mm", self.stage2.face_width_mm, "mm")? * MM;
         let mesh1 = Self::checked_mesh(
             "stage1",
+            &self.stage1,
             MeshGeometry::new(MeshKind::Internal, ring, p1, a1, b1),
             &mut warnings,
         )?;
         let mesh2 = Self::checked_mesh(
             "stage2",
+            &self.stage2,
             MeshGeometry::new(MeshKind::External, p2, sun, a1, b2),
             &mut warnings,
         )?;
@@ -122,6 +138,9 @@ impl TrainSpec {
             self.stage_model("stage1", &self.stage1, mesh1, n)?,
             self.stage_model("stage2", &self.stage2, mesh2, n)?,
         ];
+        for (stage, spec) in [("stage1", &self.stage1), ("stage2", &self.stage2)] {
+            warnings.extend(specific_stiffness_warning(stage, spec));
+        }
         let bodies = self.bodies(n, [ring, sun, p1, p2], [b1, b2])?;
         let [ring_b, sun_b, p1_list, p2_list] = bodies;
         let coupling = self.coupling(&p1_list[0], &p2_list[0])?;
@@ -164,7 +183,7 @@ impl TrainSpec {
 
     fn star_angles(&self, n: usize) -> Result<Vec<f64>, ModelError> {
         let Some(list) = &self.star_angles_deg else {
-            return Ok((0..n).map(|i| (360.0 * i as f64 / n as f64).to_radians()).collect());
+            return Ok(equal_star_angles_deg(n).into_iter().map(f64::to_radians).collect());
         };
         if list.len() != n {
             return Err(invalid(
@@ -201,7 +220,7 @@ impl TrainSpec {
     fn tooth_form(&self, stage: &str, s: &StageSpec) -> Result<ToothForm, ModelError> {
         let t = &self.tooth;
         let module = positive("tooth.module_mm", t.module_mm, "mm")? * MM;
-        let helix = in_open_range("tooth.helix_angle_deg", t.helix_angle_deg, "deg", -1e-300, 45.0)?;
+        let helix = helix_angle_deg(t.helix_angle_deg)?;
         let drive = in_open_range(
             &format!("{stage}.drive_pressure_angle_deg"),
             s.drive_pressure_angle_deg,
@@ -221,13 +240,13 @@ impl TrainSpec {
         if dedendum <= addendum {
             return Err(invalid(
                 "tooth.dedendum_coeff",
-                dedendum,
-                format!("must exceed tooth.addendum_coeff = {addendum} (root clearance)"),
+                human_number(dedendum),
+                format!("must exceed tooth.addendum_coeff = {} (root clearance)", human_number(addendum)),
             ));
         }
         Ok(ToothForm {
             normal_module_m: module,
-            helix_angle_rad: helix.to_radians(),
+            helix_angle_rad: helix.abs().to_radians(),
             drive_pressure_angle_rad: drive.to_radians(),
             coast_pressure_angle_rad: coast.to_radians(),
             addendum_coeff: addendum,
@@ -238,6 +257,7 @@ impl TrainSpec {
     /// The §2.4 checks of one stage's mesh (`None`: no working pressure angle exists).
     fn checked_mesh(
         stage: &str,
+        spec: &StageSpec,
         mesh: Option<MeshGeometry>,
         warnings: &mut Vec<String>,
     ) -> Result<MeshGeometry, ModelError> {
@@ -246,29 +266,35 @@ impl TrainSpec {
             invalid(&angle_path, "", "no working pressure angle exists at this centre distance")
         })?;
         let (kind, outer, inner) = (mesh.kind, mesh.outer, mesh.inner);
-        let value = |flank: Flank| {
-            let f = outer.form.normal_pressure_angle_rad(flank).to_degrees();
-            match flank {
-                Flank::Drive => (angle_path.clone(), format!("{f}°")),
-                Flank::Coast => (format!("{stage}.coast_pressure_angle_deg"), format!("{f}°")),
+        let (drive_deg, coast_deg) = (spec.drive_pressure_angle_deg, spec.coast_pressure_angle_deg);
+        let value = |flank: Flank| match flank {
+            Flank::Drive => (angle_path.clone(), format!("{}°", human_number(drive_deg))),
+            Flank::Coast => {
+                (format!("{stage}.coast_pressure_angle_deg"), format!("{}°", human_number(coast_deg)))
             }
         };
+        // the tip thickness depends on both flanks: name the steeper one, quote the other
+        let steeper = if coast_deg > drive_deg { Flank::Coast } else { Flank::Drive };
+        let both = format!("drive {}°, coast {}°", human_number(drive_deg), human_number(coast_deg));
         for (gear, name) in [outer, inner].into_iter().zip(gear_names(kind)) {
             match gear.tip_thickness_m() {
                 None => {
-                    let (p, v) = value(Flank::Drive);
+                    let (p, v) = value(steeper);
                     return Err(invalid(
                         &p,
                         v,
-                        format!("the {name} tip lies inside a base circle: no involute at the tip"),
+                        format!("the {name} tip lies inside a base circle ({both}): no involute at the tip"),
                     ));
                 }
                 Some(s) if s <= 0.0 => {
-                    let (p, v) = value(Flank::Drive);
+                    let (p, v) = value(steeper);
                     return Err(invalid(
                         &p,
                         v,
-                        format!("the {name} teeth are pointed (tip thickness {:.3} mm); must be > 0", s / MM),
+                        format!(
+                            "the {name} teeth are pointed (tip thickness {:.3} mm with {both}); must be > 0",
+                            s / MM
+                        ),
                     ));
                 }
                 Some(s) if s < 0.25 * gear.form.normal_module_m => warnings
@@ -313,7 +339,7 @@ impl TrainSpec {
         if spacing <= needed {
             let path = if self.star_angles_deg.is_some() { "star_angles_deg" } else { "stars" };
             let value = if self.star_angles_deg.is_some() {
-                format!("{:?}", self.star_angles_deg)
+                format!("{} deg", human_list(self.star_angles_deg.as_deref().unwrap_or_default()))
             } else {
                 self.stars.to_string()
             };
@@ -356,7 +382,7 @@ impl TrainSpec {
                 s.mesh_damping_ns_per_m,
                 "N·s/m",
             )?,
-            axial_sign: unit_sign(&format!("{stage}.axial_sign"), s.axial_sign)?,
+            axial_sign: unit_sign(&format!("{stage}.axial_sign"), s.axial_sign)? * self.helix_hand(),
             extra_error_m: extra.into_iter().map(|v| v * UM).collect(),
         })
     }
@@ -371,7 +397,10 @@ impl TrainSpec {
         let [ring, sun, p1, p2] = gears;
         let m = &self.material;
         let rho = positive("material.density_kg_per_m3", m.density_kg_per_m3, "kg/m³")?;
-        let kappa = in_open_range("material.bore_ratio", m.bore_ratio, "", -1e-300, 1.0)?;
+        let kappa = non_negative("material.bore_ratio", m.bore_ratio, "")?;
+        if kappa >= 1.0 {
+            return Err(invalid("material.bore_ratio", human_number(kappa), "must lie in [0, 1)"));
+        }
         let rim = positive("material.rim_thickness_modules", m.rim_thickness_modules, "")?
             * ring.form.normal_module_m;
         let external =
@@ -454,6 +483,59 @@ impl TrainSpec {
     }
 }
 
+/// Face-width-specific mesh stiffness c' = k / b [N/(mm·µm)] outside which a warning is given:
+/// ISO 6336-1 gives c_γ ≈ 20 N/(mm·µm) for steel spur and helical pairs; the paper's values
+/// (2e10 and 1e10 N/m on 80 mm, 250 and 125 N/(mm·µm)) lie inside this deliberately wide band,
+/// a factor 50 either side of ISO's.
+const SPECIFIC_STIFFNESS_BAND: (f64, f64) = (0.4, 1000.0);
+
+/// A warning when `stage`'s mesh stiffness per face width lies far outside the ISO 6336 range.
+fn specific_stiffness_warning(stage: &str, s: &StageSpec) -> Option<String> {
+    let c = s.mesh_stiffness_n_per_m / s.face_width_mm * 1e-6;
+    let (lo, hi) = SPECIFIC_STIFFNESS_BAND;
+    (c < lo || c > hi).then(|| {
+        format!(
+            "{stage}.mesh_stiffness_n_per_m = {} N/m on {stage}.face_width_mm = {} mm is {} N/(mm·µm) per face width, far outside ISO 6336's ≈ 20 N/(mm·µm) (warned outside {}–{})",
+            human_number(s.mesh_stiffness_n_per_m),
+            human_number(s.face_width_mm),
+            human_number(c),
+            human_number(lo),
+            human_number(hi)
+        )
+    })
+}
+
+/// Equally spaced star angles 360°·i/N [deg], i = 0…N−1 (the default of `star_angles_deg`).
+pub(super) fn equal_star_angles_deg(n: usize) -> Vec<f64> {
+    (0..n).map(|i| 360.0 * i as f64 / n as f64).collect()
+}
+
+/// The reference helix angle β [deg]: its magnitude below 45°, its sign the hand (+ right, − left).
+fn helix_angle_deg(v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() && v.abs() < 45.0 {
+        Ok(v)
+    } else {
+        Err(invalid(
+            "tooth.helix_angle_deg",
+            with_unit(v, "deg"),
+            "must lie strictly between -45 and 45 (0 is spur; a negative angle is a left-hand helix)",
+        ))
+    }
+}
+
+impl TrainSpec {
+    /// The helix hand: +1 for a right-hand helix (β ≥ 0), −1 for a left-hand one (β < 0). A left
+    /// hand mirrors the train in z: it flips every axial sign χ (MODEL.md §3.4) and every contact
+    /// helix twist sign (CONTACT.md §2.5), and leaves the load sharing unchanged.
+    fn helix_hand(&self) -> f64 {
+        if self.tooth.helix_angle_deg < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+}
+
 fn optional_positive(path: &str, v: Option<f64>, unit: &str) -> Result<Option<f64>, ModelError> {
     v.map(|v| positive(path, v, unit)).transpose()
 }
@@ -494,7 +576,7 @@ impl TrainSpec {
         };
         let alpha = s.hht_alpha;
         if !(-1.0 / 3.0..=0.0).contains(&alpha) {
-            return Err(invalid("simulation.hht_alpha", alpha, "must lie in [-1/3, 0]"));
+            return Err(invalid("simulation.hht_alpha", human_number(alpha), "must lie in [-1/3, 0]"));
         }
         let (t1, periods) = match s.window_end_s {
             Some(t1) => {
@@ -502,8 +584,8 @@ impl TrainSpec {
                 if t1 <= t0 {
                     return Err(invalid(
                         "simulation.window_end_s",
-                        format!("{t1} s"),
-                        format!("must exceed simulation.window_start_s = {t0} s"),
+                        with_unit(t1, "s"),
+                        format!("must exceed simulation.window_start_s = {}", with_unit(t0, "s")),
                     ));
                 }
                 (t1, None)
@@ -542,21 +624,22 @@ impl TrainSpec {
         if thinning >= 0.25 * module_mm {
             return Err(invalid(
                 "contact.thinning_mm",
-                format!("{thinning} mm"),
-                format!("must be below a quarter module ({} mm)", 0.25 * module_mm),
+                with_unit(thinning, "mm"),
+                format!("must be below a quarter module ({})", with_unit(0.25 * module_mm, "mm")),
             ));
         }
         let h = &c.helix_signs;
+        let hand = self.helix_hand();
         Ok(ContactSettings {
             slices: c.slices as usize,
             thinning_m: thinning * MM,
             weighting: c.weighting,
             coast_contact: c.coast_contact,
             helix_signs: [
-                unit_sign("contact.helix_signs.ring", h.ring)?,
-                unit_sign("contact.helix_signs.small_star", h.small_star)?,
-                unit_sign("contact.helix_signs.large_star", h.large_star)?,
-                unit_sign("contact.helix_signs.sun", h.sun)?,
+                unit_sign("contact.helix_signs.ring", h.ring)? * hand,
+                unit_sign("contact.helix_signs.small_star", h.small_star)? * hand,
+                unit_sign("contact.helix_signs.large_star", h.large_star)? * hand,
+                unit_sign("contact.helix_signs.sun", h.sun)? * hand,
             ],
             ring_clocking_rad: finite("contact.ring_clocking_rad", c.ring_clocking_rad, "rad")?,
             sun_clocking_rad: finite("contact.sun_clocking_rad", c.sun_clocking_rad, "rad")?,

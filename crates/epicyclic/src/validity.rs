@@ -1,0 +1,39 @@
+//! Validity warnings on results: outputs that a model computes faithfully but that its physics
+//! does not cover. They go to the user (stderr and `warnings: [...]` in the JSON), never silently.
+
+use crate::analysis::LoadSharing;
+use crate::assembly::System;
+use crate::model::human_number;
+
+/// A warning for every star of a stage with a linear mesh law whose mesh force falls to zero or
+/// below (minimum LSC ≤ 0): the linear law then carries tension, which real teeth cannot, so the
+/// load sharing there is not physical. Stages with a contact law (their force stops at zero) are
+/// not reported.
+pub fn tension_warnings(system: &System, sharing: &LoadSharing) -> Vec<String> {
+    let mut out = Vec::new();
+    for (s, stage) in sharing.stages.iter().enumerate() {
+        let linear = system
+            .stages
+            .get(s)
+            .is_some_and(|st| st.meshes.iter().all(|&m| system.meshes[m].law.is_linear()));
+        if !linear {
+            continue;
+        }
+        let tense: Vec<String> = stage
+            .star_min
+            .iter()
+            .enumerate()
+            .filter(|(_, &lsc)| lsc <= 0.0)
+            .map(|(i, &lsc)| format!("star {} (min LSC {})", i + 1, human_number(lsc)))
+            .collect();
+        if !tense.is_empty() {
+            out.push(format!(
+                "{}: the mesh force falls to zero or below at {}: the linear law carries tension there, which teeth cannot, so this load sharing is not physical; run `simulate` with stage{}.law = {{ kind = \"ContactLoss\" }} (or Backlash)",
+                stage.name,
+                tense.join(", "),
+                s + 1
+            ));
+        }
+    }
+    out
+}
