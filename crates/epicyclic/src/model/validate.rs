@@ -426,6 +426,7 @@ impl TrainSpec {
             if let Some(v) = overrides[k].inertia_kg_m2 {
                 mass.inertia_kg_m2 = positive(&format!("bodies.{}.inertia_kg_m2", names[k]), v, "kg·m²")?;
             }
+            checked_mass(names[k], mass)?;
             let support = support(&format!("supports.{}", names[k]), supports[k], mass.mass_kg)?;
             let count = if k < 2 { 1 } else { n };
             let errors = self.body_errors(k, n)?;
@@ -534,6 +535,19 @@ impl TrainSpec {
             1.0
         }
     }
+}
+
+/// Finite guard on a body's mass and inertia (from geometry or given).
+fn checked_mass(name: &str, m: crate::gear::MassProperties) -> Result<(), ModelError> {
+    let ok = |v: f64| v.is_finite() && v > 0.0;
+    if ok(m.mass_kg) && ok(m.inertia_kg_m2) {
+        return Ok(());
+    }
+    Err(invalid(
+        &format!("bodies.{name}.mass_kg"),
+        format!("{} kg and {} kg·m² from geometry", human_number(m.mass_kg), human_number(m.inertia_kg_m2)),
+        "the mass and inertia must be finite and > 0: check material.density_kg_per_m3, material.rim_thickness_modules, material.bore_ratio, tooth.module_mm, tooth.dedendum_coeff and the face widths, or give bodies.NAME.mass_kg and inertia_kg_m2",
+    ))
 }
 
 fn optional_positive(path: &str, v: Option<f64>, unit: &str) -> Result<Option<f64>, ModelError> {
