@@ -3,7 +3,7 @@
 //! | code | meaning |
 //! |---|---|
 //! | 0 | success (also when stdout is closed early, `epicyclic run \| head`) |
-//! | 2 | the input or the model is unusable: a bad field (named, with its value, unit and what was expected), an unreadable file, a malformed `--set`, or a model whose matrices cannot be solved (a mechanism, a near-singular stiffness, an undamped resonance), with the cause named |
+//! | 2 | the input or the model is unusable: a bad field (named, with its value, unit and what was expected), an unreadable file, a malformed `--set`, or a model whose matrices cannot be solved (a mechanism, a near-singular stiffness, an undamped resonance) or that the command cannot treat (`run` on a nonlinear model), with the cause named |
 //! | 1 | an internal or numerical failure while solving (the message says what was being solved) |
 
 use epicyclic::assembly::AssemblyError;
@@ -19,14 +19,10 @@ pub fn code(err: &anyhow::Error) -> i32 {
         c.is::<crate::input::InputError>()
             || c.is::<ModelError>()
             || c.is::<AssemblyError>()
-            || matches!(c.downcast_ref::<SolveError>(), Some(SolveError::Singular { .. }))
+            || c.is::<SolveError>()
             || matches!(
                 c.downcast_ref::<epicyclic::Error>(),
-                Some(
-                    epicyclic::Error::Model(_)
-                        | epicyclic::Error::Assembly(_)
-                        | epicyclic::Error::Solve(SolveError::Singular { .. })
-                )
+                Some(epicyclic::Error::Model(_) | epicyclic::Error::Assembly(_) | epicyclic::Error::Solve(_))
             )
     });
     if unusable {

@@ -114,6 +114,9 @@ pub fn run(args: &ExportArgs) -> Result<()> {
         atol: train.simulation.atol,
     };
     let text = serde_json::to_string(&out).context("serialising the system")?;
+    if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        crate::output::ensure_dir(dir)?;
+    }
     std::fs::write(&args.out, text).with_context(|| format!("writing {}", args.out.display()))?;
     eprintln!("wrote {} ({} DOF, {} meshes)", args.out.display(), n, system.meshes.len());
     Ok(())

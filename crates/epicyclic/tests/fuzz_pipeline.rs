@@ -195,3 +195,24 @@ fn campaign_of_a_million_inputs() {
     let t = campaign(env_or("FUZZ_SEED", 2026), count);
     eprintln!("{count} inputs in {:.1} s: {t:?}", start.elapsed().as_secs_f64());
 }
+
+// Every input the fuzzer ever flagged, kept as a regression: a 1e300 rim (or dedendum) made the
+// ring's mass infinite, which validation accepted and show-model could not write back.
+#[test]
+fn inputs_the_fuzzer_found_stay_fixed() {
+    let found: [&[&str]; 2] = [
+        &["material.rim_thickness_modules=1e300"],
+        &["errors.sun.runout_phase_rad=-5e-1", "tooth.dedendum_coeff=1e300", "errors.sun.base_pitch_um=6e12"],
+    ];
+    for sets in found {
+        for p in ["paper", "symmetric20", "adams-paper", "adams-verification", "paper-compat"] {
+            let input = Input::Sets { preset: p, sets: sets.iter().map(|s| s.to_string()).collect() };
+            let mut tally = Tally::default();
+            assert_eq!(drive(&input, true, &mut tally), Ok(()), "{input:?}");
+            assert_eq!(tally.invalid, 1, "{input:?}: {tally:?}");
+        }
+    }
+    let spec = preset("paper").and_then(|s| s.with_assignments(&["material.rim_thickness_modules=1e300"]));
+    let message = spec.and_then(|s| s.validate()).expect_err("refused").to_string();
+    assert!(message.starts_with("bodies.ring.mass_kg = inf kg"), "{message}");
+}

@@ -158,7 +158,7 @@ fn assignment(rng: &mut Rng, leaves: &[(String, String)]) -> String {
         8 => format!("stars={}", rng.below(70)),
         _ => match rng.below(4) {
             0 => format!("{path}[{}]={}", rng.below(5), rng.pick(VALUES)),
-            1 => format!("{path}"),
+            1 => path.to_string(),
             2 => format!("nonexistent_field={}", rng.pick(VALUES)),
             _ => random_text(rng),
         },
