@@ -28,6 +28,9 @@ pub enum Error {
     /// Time integration failed.
     #[error(transparent)]
     Integration(#[from] IntegrationError),
+    /// An output is not finite (the first one named).
+    #[error("non-finite result: {0}")]
+    NonFinite(String),
 }
 
 /// Sampling of the steady state.
@@ -76,6 +79,9 @@ impl PeriodicRun {
         let samples =
             ((period_ratio * options.samples_per_fastest_period.max(4) as f64).ceil() as usize).max(16);
         let (times_s, mesh_forces_n) = solution.sample_mesh_forces(1, samples);
+        if let Some(what) = crate::validity::first_non_finite_force(&system, &times_s, &mesh_forces_n) {
+            return Err(Error::NonFinite(what));
+        }
         let mut sharing = LoadSharing::from_samples(&system, &times_s, &mesh_forces_n)?;
         let dt = solution.period_s / samples as f64;
         sharing.refine(&system, dt, |t, out| solution.mesh_forces_into(t, out));
@@ -127,6 +133,10 @@ impl SimulationRun {
         let (t0, t1) = train.simulation.window_s;
         let mut trajectory = Trajectory::from_time(t0);
         let outcome = simulate(&system, &config, &mut (&mut trajectory, observer))?;
+        let forces = (&trajectory.times_s, &trajectory.mesh_forces_n);
+        if let Some(what) = crate::validity::first_non_finite_force(&system, forces.0, forces.1) {
+            return Err(Error::NonFinite(what));
+        }
         let sharing = window_sharing(&system, &trajectory, t1);
         Ok(Self { train, system, config, outcome, trajectory, sharing })
     }

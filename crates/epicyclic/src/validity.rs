@@ -37,3 +37,14 @@ pub fn tension_warnings(system: &System, sharing: &LoadSharing) -> Vec<String> {
     }
     out
 }
+
+/// The first non-finite mesh force of a sampled history, named (`stage 1 star 2 mesh force at
+/// t = 0.0125 s`), or `None` when every force is finite: the output guard of the user-level runs.
+pub fn first_non_finite_force(system: &System, times_s: &[f64], forces_n: &[Vec<f64>]) -> Option<String> {
+    times_s.iter().zip(forces_n).find_map(|(t, row)| {
+        row.iter().position(|f| !f.is_finite()).map(|m| {
+            let name = system.meshes.get(m).map_or_else(|| format!("mesh {m}"), |mesh| mesh.name.clone());
+            format!("the {name} mesh force at t = {} s is {}", human_number(*t), row[m])
+        })
+    })
+}

@@ -1,6 +1,6 @@
 //! Fuzzing the library front to back on stable Rust: generated inputs (common/fuzz.rs) driven
-//! through parse → validate → assemble → static solve, and one in 25 of the accepted linear
-//! models through the exact periodic run. The properties checked on every input:
+//! through parse → validate → assemble → static solve, and one input in 25 (one in 250 in the
+//! campaign), when accepted and linear, through the exact periodic run. Checked on every input:
 //!
 //! * no panic (each input runs under `catch_unwind`; a panic fails with the input printed);
 //! * every refusal is a typed error whose message names the field (`path = value: expected`), the
@@ -143,8 +143,11 @@ fn drive(input: &Input, full: bool, tally: &mut Tally) -> Result<(), String> {
     Ok(())
 }
 
-/// Runs `count` generated inputs from `seed`; returns the tally, panicking with every finding.
-fn campaign(seed: u64, count: usize) -> Tally {
+/// Runs `count` generated inputs from `seed`, one in `full_every` of the accepted linear ones also
+/// through the periodic run; returns the tally, panicking with every finding. With `progress`,
+/// prints the count and tally every 50 000 inputs.
+fn campaign(seed: u64, count: usize, full_every: usize, progress: bool) -> Tally {
+    let start = std::time::Instant::now();
     let mut generator = Generator::new(seed);
     let mut tally = Tally::default();
     let mut findings = Vec::new();
@@ -152,7 +155,14 @@ fn campaign(seed: u64, count: usize) -> Tally {
     std::panic::set_hook(Box::new(|_| {}));
     for k in 0..count {
         let input = generator.next_input();
-        let full = k % 25 == 0;
+        let full = k % full_every == 0;
+        if progress && k % 50_000 == 0 && k > 0 {
+            eprintln!(
+                "{k} inputs, {:.0} s, {} findings: {tally:?}",
+                start.elapsed().as_secs_f64(),
+                findings.len()
+            );
+        }
         let result = catch_unwind(AssertUnwindSafe(|| drive(&input, full, &mut tally)));
         match result {
             Ok(Ok(())) => {}
@@ -180,7 +190,7 @@ fn env_or(name: &str, default: u64) -> u64 {
 
 #[test]
 fn ten_thousand_generated_inputs_never_panic_and_every_refusal_names_its_cause() {
-    let t = campaign(env_or("FUZZ_SEED", 12), 10_000);
+    let t = campaign(env_or("FUZZ_SEED", 12), 10_000, 25, false);
     eprintln!("{t:?}");
     // the generator reaches every stage of the pipeline, so the properties are exercised
     assert!(t.parse > 100 && t.override_ > 100 && t.invalid > 100, "{t:?}");
@@ -192,7 +202,7 @@ fn ten_thousand_generated_inputs_never_panic_and_every_refusal_names_its_cause()
 fn campaign_of_a_million_inputs() {
     let count = env_or("FUZZ_CASES", 1_000_000) as usize;
     let start = std::time::Instant::now();
-    let t = campaign(env_or("FUZZ_SEED", 2026), count);
+    let t = campaign(env_or("FUZZ_SEED", 2026), count, 250, true);
     eprintln!("{count} inputs in {:.1} s: {t:?}", start.elapsed().as_secs_f64());
 }
 
