@@ -126,23 +126,19 @@ fn column(vectors: &Matrix, j: usize) -> Vec<f64> {
     (0..vectors.rows()).map(|i| vectors.get(i, j)).collect()
 }
 
-/// The diagnosis of the `count` lowest (free) motions.
+/// The diagnosis of the `count` lowest (free) motions. Several free motions are described
+/// together through the diagonal of their projector Σ_j v_j v_jᵀ, which does not depend on the
+/// basis the eigen-solver happens to return.
 fn mechanism(system: &System, vectors: &Matrix, count: usize) -> StiffnessDiagnosis {
-    let mut words = Vec::new();
-    let mut fields: Vec<String> = Vec::new();
-    for j in 0..count {
-        let v = column(vectors, j);
-        words.push(describe_motion(system, &v));
-        for f in holding_fields(system, &v) {
-            if !fields.contains(&f) {
-                fields.push(f);
-            }
-        }
-    }
+    let n = vectors.rows();
+    let combined: Vec<f64> =
+        (0..n).map(|i| (0..count).map(|j| vectors.get(i, j).powi(2)).sum::<f64>().sqrt()).collect();
+    let words = describe_motion(system, &combined);
+    let fields = holding_fields(system, &combined);
     let motions = if count == 1 {
-        format!("a mechanism, a motion that deforms no spring: {}", words[0])
+        format!("a mechanism, a motion that deforms no spring: {words}")
     } else {
-        format!("{count} mechanisms, motions that deform no spring: {}", words.join("; "))
+        format!("{count} mechanisms, motions that deform no spring, together: {words}")
     };
     let fix = if fields.is_empty() {
         "check the supports, shafts and anchor".to_string()

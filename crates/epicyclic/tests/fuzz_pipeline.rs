@@ -12,14 +12,15 @@
 //!
 //! `cargo test --release -p epicyclic --test fuzz_pipeline` runs 10⁴ inputs (a few seconds); the
 //! campaign of 10⁶ is `cargo test --release -p epicyclic --test fuzz_pipeline -- --ignored
-//! --nocapture` (seed and count in FUZZ_SEED / FUZZ_CASES).
+//! --nocapture` (seed and count in FUZZ_SEED / FUZZ_CASES; FUZZ_SKIP=k generates but does not
+//! drive the first k inputs, to replay a finding).
 
 #[path = "common/fuzz.rs"]
 mod fuzz;
 
 use epicyclic::assembly::assemble;
 use epicyclic::model::{preset, ModelError, TrainSpec};
-use epicyclic::solve::StaticSolution;
+use epicyclic::solve::{SolveError, StaticSolution};
 use epicyclic::{Error, PeriodicRun};
 use fuzz::{Generator, Input};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -123,7 +124,15 @@ fn drive(input: &Input, full: bool, tally: &mut Tally) -> Result<(), String> {
             return if m.contains("stiffness matrix") { Ok(()) } else { Err(format!("assembly: {m}")) };
         }
     };
-    let statics = StaticSolution::solve(&system).map_err(|e| format!("assembly accepted K but: {e}"))?;
+    let statics = match StaticSolution::solve(&system) {
+        Ok(s) => s,
+        // the output guard: finite inputs whose product overflows are refused, the force named
+        Err(SolveError::NonFinite(what)) if what.contains("mesh force") => {
+            tally.unsolvable += 1;
+            return Ok(());
+        }
+        Err(e) => return Err(format!("assembly accepted K but: {e}")),
+    };
     if let Some(i) = statics.mesh_forces_n.iter().position(|f| !f.is_finite()) {
         return Err(format!("static mesh force {i} is not finite"));
     }
@@ -136,7 +145,8 @@ fn drive(input: &Input, full: bool, tally: &mut Tally) -> Result<(), String> {
                     return Err(format!("{}: LSC {} is not finite", s.name, s.lsc));
                 }
             }
-            Err(Error::Solve(_) | Error::Analysis(_)) => tally.periodic_refused += 1,
+            // the output guard: a non-finite force is refused with the quantity named
+            Err(Error::Solve(_) | Error::Analysis(_) | Error::NonFinite(_)) => tally.periodic_refused += 1,
             Err(e) => return Err(format!("periodic run after a good assembly: {e}")),
         }
     }
@@ -151,10 +161,15 @@ fn campaign(seed: u64, count: usize, full_every: usize, progress: bool) -> Tally
     let mut generator = Generator::new(seed);
     let mut tally = Tally::default();
     let mut findings = Vec::new();
+    let mut reported = 0;
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
+    let skip = env_or("FUZZ_SKIP", 0) as usize;
     for k in 0..count {
         let input = generator.next_input();
+        if k < skip {
+            continue;
+        }
         let full = k % full_every == 0;
         if progress && k % 50_000 == 0 && k > 0 {
             eprintln!(
@@ -166,14 +181,18 @@ fn campaign(seed: u64, count: usize, full_every: usize, progress: bool) -> Tally
         let result = catch_unwind(AssertUnwindSafe(|| drive(&input, full, &mut tally)));
         match result {
             Ok(Ok(())) => {}
-            Ok(Err(finding)) => findings.push(format!("{input:?}: {finding}")),
+            Ok(Err(finding)) => findings.push(format!("input {k}, {input:?}: {finding}")),
             Err(p) => {
                 let what = p
                     .downcast_ref::<String>()
                     .cloned()
                     .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
-                findings.push(format!("{input:?}: PANIC {}", what.unwrap_or_default()));
+                findings.push(format!("input {k}, {input:?}: PANIC {}", what.unwrap_or_default()));
             }
+        }
+        if progress && findings.len() > reported {
+            eprintln!("finding: {}", findings[reported..].join("\n"));
+            reported = findings.len();
         }
         if findings.len() >= 20 {
             break;
@@ -207,11 +226,13 @@ fn campaign_of_a_million_inputs() {
 }
 
 // Every input the fuzzer ever flagged, kept as a regression: a 1e300 rim (or dedendum) made the
-// ring's mass infinite, which validation accepted and show-model could not write back.
+// ring's mass infinite, which validation accepted and show-model could not write back; a 1e300 µm
+// base-pitch error on a 2e22 N/m mesh gave an infinite static force without an error.
 #[test]
 fn inputs_the_fuzzer_found_stay_fixed() {
-    let found: [&[&str]; 2] = [
+    let found: [&[&str]; 3] = [
         &["material.rim_thickness_modules=1e300"],
+        &["errors.sun.base_pitch_um=1e300", "stage1.mesh_stiffness_n_per_m=2e22"],
         &["errors.sun.runout_phase_rad=-5e-1", "tooth.dedendum_coeff=1e300", "errors.sun.base_pitch_um=6e12"],
     ];
     for sets in found {
@@ -219,7 +240,7 @@ fn inputs_the_fuzzer_found_stay_fixed() {
             let input = Input::Sets { preset: p, sets: sets.iter().map(|s| s.to_string()).collect() };
             let mut tally = Tally::default();
             assert_eq!(drive(&input, true, &mut tally), Ok(()), "{input:?}");
-            assert_eq!(tally.invalid, 1, "{input:?}: {tally:?}");
+            assert_eq!(tally.invalid + tally.unsolvable, 1, "{input:?}: {tally:?}");
         }
     }
     let spec = preset("paper").and_then(|s| s.with_assignments(&["material.rim_thickness_modules=1e300"]));

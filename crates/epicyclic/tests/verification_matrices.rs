@@ -91,19 +91,48 @@ fn mass_matrix_is_diagonal_with_positive_body_masses() {
 }
 
 // O1: every anchor mode removes the free rotation of the chain, so K is positive definite and
-// its Cholesky factorisation succeeds (§4.5). Also the floating-member variants of §4.3 (radial
-// support 0, axial kept) must stay positive definite for N = 3.
+// its Cholesky factorisation succeeds (§4.5). A single floating member (radial support 0, axial
+// kept, §4.3) stays positive definite. Ring and sun floating together is a mechanism for N = 3
+// (issue 12): both translate while the stars turn, deforming no mesh (docs/reproduction.md says
+// so too) unless the paper's torsional springs hold every star; K's two lowest eigenvalues are round-off (about 1e-6 N/m against 2e13), so the
+// Cholesky factorisation this test once asserted succeeded only by round-off. The assembly now
+// refuses it, naming the fields that would hold it.
 #[test]
 fn stiffness_matrix_admits_cholesky_in_every_anchor_mode() {
     for anchor in ANCHORS {
         let system = system_of(&paper_with(anchor));
         assert!(is_positive_definite(&system.stiffness), "{anchor:?}");
-        let mut floating = paper_with(anchor);
-        floating.supports.ring.radial_n_per_m = 0.0;
-        floating.supports.ring.axial_n_per_m = Some(1e13);
-        floating.supports.sun.radial_n_per_m = 0.0;
-        floating.supports.sun.axial_n_per_m = Some(2e13);
-        assert!(is_positive_definite(&system_of(&floating).stiffness), "{anchor:?}, floating ring and sun");
+        for (ring, sun) in [(true, false), (false, true)] {
+            let mut floating = paper_with(anchor);
+            if ring {
+                floating.supports.ring.radial_n_per_m = 0.0;
+                floating.supports.ring.axial_n_per_m = Some(1e13);
+            }
+            if sun {
+                floating.supports.sun.radial_n_per_m = 0.0;
+                floating.supports.sun.axial_n_per_m = Some(2e13);
+            }
+            assert!(
+                is_positive_definite(&system_of(&floating).stiffness),
+                "{anchor:?}, floating {ring} {sun}"
+            );
+        }
+        let mut both = paper_with(anchor);
+        both.supports.ring.radial_n_per_m = 0.0;
+        both.supports.ring.axial_n_per_m = Some(1e13);
+        both.supports.sun.radial_n_per_m = 0.0;
+        both.supports.sun.axial_n_per_m = Some(2e13);
+        let assembled = assemble(&both.validate().expect("valid"));
+        if anchor == AnchorMode::PaperCompat {
+            // the paper's torsional springs on every star hold the star rotations
+            assert!(is_positive_definite(&assembled.expect("assembles").stiffness));
+        } else {
+            let refused = assembled.expect_err("a mechanism").to_string();
+            assert!(
+                refused.contains("mechanism") && refused.contains("supports.ring.radial_n_per_m"),
+                "{anchor:?}: {refused}"
+            );
+        }
     }
 }
 

@@ -29,6 +29,9 @@ pub enum SolveError {
     /// A sampling request makes no sense.
     #[error("{0}")]
     BadRequest(String),
+    /// A result is not finite (the inputs are finite but too large to combine): the first named.
+    #[error("non-finite result: {0}")]
+    NonFinite(String),
 }
 
 /// Greatest common divisor of two non-negative integers.

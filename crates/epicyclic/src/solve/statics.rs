@@ -24,8 +24,15 @@ impl StaticSolution {
             mesh.g.axpy(-mesh.stiffness_n_per_m * mesh.error.constant_m, &mut q);
         }
         lu.solve_in_place(&mut q);
-        let mesh_forces_n =
+        let mesh_forces_n: Vec<f64> =
             system.meshes.iter().map(|m| m.stiffness_n_per_m * (m.g.dot(&q) + m.error.constant_m)).collect();
+        if let Some(m) = mesh_forces_n.iter().position(|f: &f64| !f.is_finite()) {
+            let name = &system.meshes[m].name;
+            return Err(SolveError::NonFinite(format!(
+                "the static {name} mesh force is {}",
+                mesh_forces_n[m]
+            )));
+        }
         Ok(Self { displacements: q, mesh_forces_n })
     }
 }
