@@ -9,6 +9,14 @@ use std::path::Path;
 /// Machine-readable summary of one run (built by the library, shared with the Python package).
 pub use epicyclic::summary::RunSummary as Summary;
 
+/// Prints the warnings on a run's results on stderr (validation's were printed when the model
+/// loaded); they are also in the summary's `warnings`.
+pub fn print_result_warnings(summary: &Summary<'_>) {
+    for w in summary.result_warnings() {
+        eprintln!("warning: {w}");
+    }
+}
+
 /// The CLI's writers of a [`Summary`]: pretty JSON and the engineer's table.
 pub trait SummaryOutput {
     /// The summary as pretty JSON.
@@ -81,7 +89,7 @@ impl SummaryOutput for Summary<'_> {
             "\noutput torque (mean, from the sun meshes): {:.3} N·m   ideal T_in·z_p1·z_S/(z_I·z_p2): {:.3} N·m",
             sharing.mean_output_torque_nm, self.ideal_output_torque_nm
         )?;
-        for w in self.warnings {
+        for w in &self.warnings {
             writeln!(out, "warning: {w}")?;
         }
         Ok(())

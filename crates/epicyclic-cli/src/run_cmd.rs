@@ -1,7 +1,7 @@
 //! `epicyclic run`: the exact periodic steady state of a linear model and its load sharing.
 
 use crate::input::ModelArgs;
-use crate::output::{ensure_dir, finish, write_time_series, History, Summary};
+use crate::output::{ensure_dir, finish, print_result_warnings, write_time_series, History, Summary};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use epicyclic::{PeriodicRun, RunOptions};
@@ -83,7 +83,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
 }
 
 fn report(args: &RunArgs, o: &Outcome) -> Result<()> {
-    let summary = Summary::new(
+    let mut summary = Summary::new(
         args.model.label(),
         o.method,
         o.train,
@@ -91,6 +91,8 @@ fn report(args: &RunArgs, o: &Outcome) -> Result<()> {
         o.sharing.window_s,
         o.times_s.len(),
     );
+    summary.check_validity(o.system, o.sharing);
+    print_result_warnings(&summary);
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
         write_time_series(&dir.join("timeseries.csv"), o.system, o.times_s, o.forces_n)?;

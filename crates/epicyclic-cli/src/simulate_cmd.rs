@@ -3,7 +3,7 @@
 //! `--out DIR/timeseries.csv` while it runs.
 
 use crate::input::{InputError, ModelArgs};
-use crate::output::{ensure_dir, finish, History, Summary, TimeSeriesWriter};
+use crate::output::{ensure_dir, finish, print_result_warnings, History, Summary, TimeSeriesWriter};
 use crate::run_cmd::Format;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
@@ -154,6 +154,7 @@ fn request(args: &SimulateArgs, window_s: Option<(f64, f64)>) -> SimulationReque
 
 fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
     let summary = Summary::simulation(args.model.label(), run);
+    print_result_warnings(&summary);
     let plot = args.plot.then(|| History {
         system: &run.system,
         label: format!("{} ({})", args.model.label(), summary.method),

@@ -7,10 +7,10 @@ use crate::model::spec;
 use epicyclic::analysis::LoadSharing;
 use epicyclic::assembly::{assemble, System};
 use epicyclic::modal::ModalAnalysis;
+use epicyclic::model::TrainSpec;
 use epicyclic::model::{InitialState, IntegratorKind};
 use epicyclic::solve::{Flow, Observer, Sample};
 use epicyclic::summary::RunSummary;
-use epicyclic::model::TrainSpec;
 use epicyclic::{
     PeriodicRun, RunOptions, SimulationRequest, SimulationRun, TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD,
 };

@@ -18,6 +18,7 @@
 pub mod analysis;
 pub mod assembly;
 pub mod contact;
+pub mod diagnose;
 pub mod gear;
 pub mod math;
 pub mod mesh;
@@ -26,6 +27,7 @@ pub mod model;
 pub mod solve;
 pub mod study;
 pub mod summary;
+pub mod validity;
 
 mod run;
 mod run_request;

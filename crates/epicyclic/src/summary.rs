@@ -4,14 +4,15 @@
 //! job, so the field order here is the order of the JSON keys.
 
 use crate::analysis::LoadSharing;
+use crate::assembly::System;
 use crate::model::GearTrain;
 use crate::solve::RunOutcome;
+use crate::validity::tension_warnings;
 use crate::{method_label, PeriodicRun, SimulationRun, TimeVaryingRun};
 use serde::Serialize;
 
 /// The method named in the summary of a [`TimeVaryingRun`].
-pub const TIME_VARYING_METHOD: &str =
-    "periodic steady state, time-varying stiffness (monodromy shooting)";
+pub const TIME_VARYING_METHOD: &str = "periodic steady state, time-varying stiffness (monodromy shooting)";
 
 /// Machine-readable summary of one run.
 #[derive(Debug, Clone, Serialize)]
@@ -36,8 +37,11 @@ pub struct RunSummary<'a> {
     pub solver: Option<RunOutcome>,
     /// Ideal output torque T_in z_p1 z_S / (z_I z_p2) [N·m].
     pub ideal_output_torque_nm: f64,
-    /// Validation warnings.
-    pub warnings: &'a [String],
+    /// Validation warnings, then validity warnings on the results (e.g. tension in a linear mesh).
+    pub warnings: Vec<String>,
+    /// How many of `warnings` come from validation.
+    #[serde(skip)]
+    validation_warnings: usize,
 }
 
 impl<'a> RunSummary<'a> {
@@ -66,35 +70,50 @@ impl<'a> RunSummary<'a> {
             sharing_error,
             solver: None,
             ideal_output_torque_nm: train.ideal_output_torque_nm(),
-            warnings: &train.warnings,
+            warnings: train.warnings.clone(),
+            validation_warnings: train.warnings.len(),
         }
+    }
+
+    /// Adds the validity warnings on the results of `system` (`validity::tension_warnings`).
+    pub fn check_validity(&mut self, system: &System, sharing: &LoadSharing) {
+        self.warnings.extend(tension_warnings(system, sharing));
+    }
+
+    /// The warnings on the results (those after validation's), for a front end to show.
+    pub fn result_warnings(&self) -> &[String] {
+        &self.warnings[self.validation_warnings..]
     }
 
     /// The summary of an exact periodic run (`epicyclic run`).
     pub fn periodic(model: String, run: &'a PeriodicRun) -> Self {
         let sharing = &run.sharing;
-        Self::new(
+        let mut summary = Self::new(
             model,
             "exact periodic steady state",
             &run.train,
             Ok(sharing),
             sharing.window_s,
             run.times_s.len(),
-        )
+        );
+        summary.check_validity(&run.system, sharing);
+        summary
     }
 
     /// The summary of a periodic run with time-varying stiffness (`epicyclic run` on a linear
     /// model whose mesh stiffness varies with the mesh cycle).
     pub fn time_varying(model: String, run: &'a TimeVaryingRun) -> Self {
         let sharing = &run.sharing;
-        Self::new(
+        let mut summary = Self::new(
             model,
             TIME_VARYING_METHOD,
             &run.train,
             Ok(sharing),
             sharing.window_s,
             run.times_s.len(),
-        )
+        );
+        summary.check_validity(&run.system, sharing);
+        summary
     }
 
     /// The summary of a time integration with its solver statistics (`epicyclic simulate`): the
@@ -113,6 +132,9 @@ impl<'a> RunSummary<'a> {
             count,
         );
         summary.solver = Some(run.outcome);
+        if let Ok(sharing) = &run.sharing {
+            summary.check_validity(&run.system, sharing);
+        }
         summary
     }
 }

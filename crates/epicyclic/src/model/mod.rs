@@ -3,6 +3,7 @@
 //! Presets are data: [`preset`] returns a [`TrainSpec`]; the `paper` preset is also shipped as
 //! `examples/paper.toml` and parses to the identical model.
 
+mod number;
 mod overrides;
 mod pair;
 mod spec;
@@ -10,6 +11,7 @@ mod stiffness;
 mod train;
 mod validate;
 
+pub use number::{human_list, human_number};
 pub use pair::{PairKind, PairSpec};
 pub use spec::*;
 pub use stiffness::iso_breakdown;
@@ -159,7 +161,10 @@ impl TrainSpec {
     pub fn resolved(&self) -> Result<Self, ModelError> {
         let train = self.validate()?;
         let mut out = self.clone();
-        out.star_angles_deg = Some(train.star_angles_rad.iter().map(|a| a.to_degrees()).collect());
+        // the degrees as given (or the equal spacing in degrees), not a round trip through radians
+        let n = train.star_angles_rad.len();
+        out.star_angles_deg =
+            Some(self.star_angles_deg.clone().unwrap_or_else(|| validate::equal_star_angles_deg(n)));
         out.operating.load_torque_nm = Some(train.load_torque_nm);
         for (stage, model) in [&mut out.stage1, &mut out.stage2].into_iter().zip(&train.stages) {
             if stage.stiffness_mean != StiffnessMean::Value {
