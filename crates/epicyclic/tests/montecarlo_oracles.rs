@@ -211,18 +211,20 @@ fn mc11_torque_scaling() {
 }
 
 /// MC12: three stars with a floating sun or ring are statically determinate: Ω = 1 for every
-/// sample to 1e-6; four stars with a floating sun are not. "Floating" is a radial support of
-/// 1 N/m (1e-10 of the mesh stiffness): the project's LU refuses an exactly zero support, as
-/// `epicyclic run` does.
+/// sample to 1e-6; four stars with a floating sun are not. "Floating" is an exactly zero radial
+/// support with the axial support kept at its default (a zero axial support too would be a
+/// mechanism of the helical train, which the assembly refuses by name).
 #[test]
 fn mc12_floating_member_shares_exactly() {
-    for set in ["supports.sun.radial_n_per_m=1", "supports.ring.radial_n_per_m=1"] {
-        let mc = study(&with(&paper(), &[set]), CLASS5);
+    const SUN: [&str; 2] = ["supports.sun.radial_n_per_m=0", "supports.sun.axial_n_per_m=2e13"];
+    const RING: [&str; 2] = ["supports.ring.radial_n_per_m=0", "supports.ring.axial_n_per_m=1e13"];
+    for sets in [SUN, RING] {
+        let mc = study(&with(&paper(), &sets), CLASS5);
         let v = lsc(&mc, &mc.records(0..300, 0), 0);
         let d = v.iter().map(|x| (x - 1.0).abs()).fold(0.0, f64::max);
-        assert!(d < 1e-6, "{set}: {d:e}");
+        assert!(d < 1e-6, "{sets:?}: {d:e}");
     }
-    let mc = study(&with(&paper(), &["supports.sun.radial_n_per_m=1", "stars=4"]), CLASS5);
+    let mc = study(&with(&paper(), &[SUN[0], SUN[1], "stars=4"]), CLASS5);
     let v = lsc(&mc, &mc.records(0..300, 0), 0);
     assert!(v.iter().any(|x| x - 1.0 > 1e-3));
 }

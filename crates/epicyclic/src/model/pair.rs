@@ -4,6 +4,7 @@
 //! Gear 1 drives gear 2; in an internal pair gear 1 is the ring. Teeth are standard (no profile
 //! shift, MODEL A1) at the standard centre distance.
 
+use super::number::human_number;
 use super::ModelError;
 use crate::gear::{Flank, Gear, MeshGeometry, MeshKind, ToothForm};
 use crate::mesh::potential_energy::{default_tip_radius_coeff, GearPair, GeometryError, Material};
@@ -69,7 +70,7 @@ fn in_range(path: &str, v: f64, unit: &str, lo: f64, hi: f64) -> Result<f64, Mod
     } else {
         Err(invalid(
             path,
-            format!("{v} {unit}").trim_end().to_string(),
+            format!("{} {unit}", human_number(v)).trim_end().to_string(),
             format!("must lie strictly between {lo} and {hi}"),
         ))
     }
@@ -115,7 +116,7 @@ impl PairSpec {
         let mesh = MeshGeometry::new(kind, outer, inner, a, b).ok_or_else(|| {
             invalid(
                 "drive_pressure_angle_deg",
-                format!("{}°", self.drive_pressure_angle_deg),
+                format!("{}°", human_number(self.drive_pressure_angle_deg)),
                 "no working pressure angle exists",
             )
         })?;
@@ -166,7 +167,11 @@ impl PairSpec {
         let module = in_range("module_mm", self.module_mm, "mm", 0.0, f64::INFINITY)?;
         let helix = self.helix_angle_deg;
         if !(helix.is_finite() && (0.0..45.0).contains(&helix)) {
-            return Err(invalid("helix_angle_deg", format!("{helix}°"), "must lie in [0, 45)"));
+            return Err(invalid(
+                "helix_angle_deg",
+                format!("{}°", human_number(helix)),
+                "must lie in [0, 45)",
+            ));
         }
         let drive = in_range("drive_pressure_angle_deg", self.drive_pressure_angle_deg, "°", 0.0, 60.0)?;
         let coast = in_range("coast_pressure_angle_deg", self.coast_pressure_angle_deg, "°", 0.0, 60.0)?;
@@ -186,7 +191,7 @@ impl PairSpec {
         match *e {
             GeometryError::BoreBeyondRoot { gear, root_mm, .. } => invalid(
                 &format!("bore_radius_mm[{gear}]"),
-                format!("{} mm", self.bore_radius_mm[gear]),
+                format!("{} mm", human_number(self.bore_radius_mm[gear])),
                 format!("must be smaller than the root radius of gear {}, {root_mm:.2} mm", gear + 1),
             ),
             GeometryError::ContactRatioBelowOne { flank, eps } => invalid(

@@ -3,6 +3,7 @@
 //! stiffness models; a potential-energy shape is built here, once, so the solvers see only a
 //! stiffness law.
 
+use super::number::human_number;
 use super::spec::{StageSpec, StiffnessMean, TrainSpec};
 use super::train::StageModel;
 use super::ModelError;
@@ -31,7 +32,7 @@ impl TrainSpec {
         if !(e.is_finite() && e > 0.0) {
             return Err(invalid(
                 "material.youngs_modulus_gpa",
-                format!("{e} GPa"),
+                format!("{} GPa", human_number(e)),
                 "must be a finite number > 0",
             ));
         }
@@ -39,7 +40,7 @@ impl TrainSpec {
         if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
             return Err(invalid(
                 "material.poisson_ratio",
-                format!("{nu}"),
+                human_number(nu),
                 "must lie strictly between -1 and 0.5",
             ));
         }
@@ -155,7 +156,7 @@ fn positive(path: &str, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(invalid(path, format!("{v} N/m"), "must be a finite number > 0"))
+        Err(invalid(path, format!("{} N/m", human_number(v)), "must be a finite number > 0"))
     }
 }
 
@@ -168,7 +169,7 @@ fn geometry_error(stage: &str, e: &GeometryError, bore_ratio: f64) -> ModelError
     match *e {
         GeometryError::BoreBeyondRoot { bore_mm, root_mm, gear } => ModelError::Invalid {
             path: "material.bore_ratio".into(),
-            value: format!("{bore_ratio} (bore radius {bore_mm:.2} mm)"),
+            value: format!("{} (bore radius {bore_mm:.2} mm)", human_number(bore_ratio)),
             expected: format!(
                 "{stage}: the bore of gear {} must stay inside its root circle ({root_mm:.2} mm)",
                 gear + 1
@@ -184,7 +185,7 @@ fn geometry_error(stage: &str, e: &GeometryError, bore_ratio: f64) -> ModelError
         },
         GeometryError::TipRadiusDoesNotFit { coeff, max, .. } => ModelError::Invalid {
             path: "tooth.rack_tip_radius_coeff".into(),
-            value: format!("{coeff}"),
+            value: human_number(coeff),
             expected: format!(
                 "{stage}: must lie in (0, {max:.5}] (S9: both rack tip arcs must fit the rack)"
             ),
