@@ -26,5 +26,7 @@ pub mod model;
 pub mod solve;
 pub mod study;
 
+mod planetary;
 mod run;
-pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};
+pub use planetary::PlanetaryRun;
+pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun, SteadyState};

@@ -70,16 +70,44 @@ impl PeriodicRun {
     pub fn with_options(spec: &TrainSpec, options: RunOptions) -> Result<Self, Error> {
         let train = spec.validate()?;
         let system = assemble(&train)?;
-        let solution = PeriodicSolution::solve(&system)?;
+        let SteadyState { solution, times_s, mesh_forces_n, sharing } = SteadyState::of(&system, options)?;
+        Ok(Self { train, system, solution, times_s, mesh_forces_n, sharing })
+    }
+}
+
+/// The exact periodic steady state of an assembled system, sampled, with its load sharing (the
+/// part of a run that does not depend on the train's topology).
+#[derive(Debug, Clone)]
+pub struct SteadyState {
+    /// The periodic solution.
+    pub solution: PeriodicSolution,
+    /// Sample times over one common period [s].
+    pub times_s: Vec<f64>,
+    /// Mesh forces at the sample times [N].
+    pub mesh_forces_n: Vec<Vec<f64>>,
+    /// Load sharing, extrema refined on the continuous solution.
+    pub sharing: LoadSharing,
+}
+
+impl SteadyState {
+    /// Solves and samples `system` (the common period, `options` samples per fastest period).
+    pub fn of(system: &System, options: RunOptions) -> Result<Self, Error> {
+        let solution = PeriodicSolution::solve(system)?;
+        if solution.harmonics.is_empty() && !solution.period_s.is_finite() {
+            // a train at rest (or turning without excitation): the static state is the answer
+            let forces = vec![solution.mean.mesh_forces_n.clone()];
+            let sharing = LoadSharing::from_samples(system, &[0.0], &forces)?;
+            return Ok(Self { solution, times_s: vec![0.0], mesh_forces_n: forces, sharing });
+        }
         let fastest = system.rotors.iter().map(|r| r.ratio().abs()).fold(0.0, f64::max);
         let period_ratio = solution.period_s * fastest * system.drive.speed_rad_per_s / std::f64::consts::TAU;
         let samples =
             ((period_ratio * options.samples_per_fastest_period.max(4) as f64).ceil() as usize).max(16);
         let (times_s, mesh_forces_n) = solution.sample_mesh_forces(1, samples);
-        let mut sharing = LoadSharing::from_samples(&system, &times_s, &mesh_forces_n)?;
+        let mut sharing = LoadSharing::from_samples(system, &times_s, &mesh_forces_n)?;
         let dt = solution.period_s / samples as f64;
-        sharing.refine(&system, dt, |t, out| solution.mesh_forces_into(t, out));
-        Ok(Self { train, system, solution, times_s, mesh_forces_n, sharing })
+        sharing.refine(system, dt, |t, out| solution.mesh_forces_into(t, out));
+        Ok(Self { solution, times_s, mesh_forces_n, sharing })
     }
 }
 

@@ -11,12 +11,16 @@
 mod drive;
 mod evaluate;
 mod excitation;
+mod frame;
 mod sparse;
 mod star_train;
+mod topology;
 
 pub use drive::Drive;
 pub use evaluate::Evaluator;
+pub use frame::CarrierFrame;
 pub use star_train::assemble;
+pub use topology::assemble_topology;
 
 pub use excitation::{Harmonic, MeshError, Rotor};
 pub use sparse::SparseVector;
@@ -38,6 +42,24 @@ pub enum BodyRole {
     SmallStar(usize),
     /// Large star `i` (0-based).
     LargeStar(usize),
+    /// Central member `index` of a general topology (sun, ring or carrier).
+    Member(usize),
+    /// Planet `planet` (0-based) of step `step` of planet set `set` of a general topology.
+    Planet {
+        /// Planet set.
+        set: usize,
+        /// Step within the set.
+        step: usize,
+        /// Planet index within the set (0-based).
+        planet: usize,
+    },
+}
+
+impl BodyRole {
+    /// True for central members (ring, sun, carrier), whose motion decides the mode classes.
+    pub fn is_central(self) -> bool {
+        matches!(self, BodyRole::Ring | BodyRole::Sun | BodyRole::Member(_))
+    }
 }
 
 /// One rigid body and its four DOFs.
@@ -47,8 +69,11 @@ pub struct Body {
     pub name: String,
     /// Role in the train.
     pub role: BodyRole,
-    /// Global index of its u DOF; x, y, z follow.
+    /// Global index of its first kept DOF (u for the star, where x, y, z follow).
     pub first_dof: usize,
+    /// Global index of each local DOF (u, x, y, z); `None` where the DOF is eliminated (held) or
+    /// absent (planar model).
+    pub dofs: [Option<usize>; 4],
     /// Translational mass m [kg].
     pub mass_kg: f64,
     /// Torsional equivalent mass J / r_b² [kg].
@@ -68,6 +93,8 @@ pub enum ElementKind {
     Coupling,
     /// Torsional shaft or anchor spring to the nominally rotating ground.
     Shaft,
+    /// Planet bearing (planet ↔ carrier pin), radial, tangential or axial (PLANETARY §3.3).
+    Bearing,
 }
 
 /// A linear spring–damper acting on δ = gᵀ q.
@@ -164,6 +191,9 @@ pub struct System {
     pub stiffness: Matrix,
     /// Full linear damping C = C_s + Σ c g gᵀ [N·s/m].
     pub damping: Matrix,
+    /// Rotating carrier frame (PLANETARY §4): its Coriolis and centripetal terms are part of
+    /// `damping*` and `stiffness*` above. `None` for a fixed frame (the star train).
+    pub frame: Option<CarrierFrame>,
 }
 
 /// Errors of the assembly layer.
@@ -185,8 +215,12 @@ impl System {
 
     /// Human-readable name of DOF `i`, e.g. `u_ring`, `x_p1_2`.
     pub fn dof_name(&self, i: usize) -> String {
-        let body = &self.bodies[i / 4];
-        format!("{}_{}", LOCAL_DOFS[i % 4], body.name)
+        let owner =
+            self.bodies.iter().find_map(|b| b.dofs.iter().position(|d| *d == Some(i)).map(|l| (b, l)));
+        match owner {
+            Some((body, local)) => format!("{}_{}", LOCAL_DOFS[local], body.name),
+            None => format!("dof_{i}"),
+        }
     }
 
     /// Nominal rotation angle of rotor `r` at time t [rad]: Θ_r = ρ_r Θ_I(t) (§1.2).
@@ -302,6 +336,22 @@ impl System {
         self.meshes.iter().zip(mesh_forces).map(|(m, f)| m.output_arm_m * f).sum()
     }
 
+    /// K_eff = K_b + Σ k g gᵀ − Σ_j Ω_j² K_Ω,j: the only stiffness a solver may use (PLANETARY
+    /// §4.2); symmetric, so static solves keep any symmetric factorisation [N/m].
+    pub fn stiffness_eff(&self) -> &Matrix {
+        &self.stiffness
+    }
+
+    /// C_eff = C + Σ_j Ω_j G_j: not symmetric once a frame turns [N·s/m].
+    pub fn damping_eff(&self) -> &Matrix {
+        &self.damping
+    }
+
+    /// True when no frame turns, so C_eff is symmetric.
+    pub fn is_symmetric(&self) -> bool {
+        self.frame.as_ref().is_none_or(|f| f.is_fixed())
+    }
+
     /// Rebuilds K and C from the element lists (after editing elements or meshes).
     pub fn rebuild_matrices(&mut self) {
         let n = self.dof_count();
@@ -310,6 +360,9 @@ impl System {
         for e in &self.elements {
             e.g.add_outer(e.stiffness_n_per_m, &mut ks);
             e.g.add_outer(e.damping_ns_per_m, &mut cs);
+        }
+        if let Some(frame) = &self.frame {
+            frame.add_terms(&self.bodies, &mut ks, &mut cs);
         }
         let (mut k, mut c) = (ks.clone(), cs.clone());
         for m in &self.meshes {

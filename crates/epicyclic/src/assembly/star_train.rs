@@ -66,6 +66,7 @@ pub fn assemble(train: &GearTrain) -> Result<System, AssemblyError> {
         damping_structural: Matrix::zeros(dofs, dofs),
         stiffness: Matrix::zeros(dofs, dofs),
         damping: Matrix::zeros(dofs, dofs),
+        frame: None,
     };
     system.rebuild_matrices();
     if !crate::math::is_positive_definite(&system.stiffness) {
@@ -81,6 +82,7 @@ fn body(name: String, role: BodyRole, index: usize, model: &BodyModel, rotor: us
         name,
         role,
         first_dof: 4 * index,
+        dofs: [0, 1, 2, 3].map(|l| Some(4 * index + l)),
         mass_kg: model.mass.mass_kg,
         torsional_mass_kg: model.torsional_mass_kg(),
         base_radius_m: model.base_radius_m,

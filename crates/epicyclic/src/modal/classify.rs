@@ -5,7 +5,7 @@
 //! trace over it; both are unchanged by any orthogonal rotation of the basis inside the group.
 
 use super::{EnergyShares, ModeClass, MotionShares, UndampedModes};
-use crate::assembly::{BodyRole, ElementKind, SparseVector, System};
+use crate::assembly::{ElementKind, SparseVector, System};
 use std::ops::Range;
 
 /// Splits ascending frequencies into groups: a mode joins the current group while
@@ -28,9 +28,8 @@ pub(super) fn motion_shares(system: &System, modes: &UndampedModes, range: Range
     let mut out = MotionShares::default();
     let count = range.len() as f64;
     for body in &system.bodies {
-        let central = matches!(body.role, BodyRole::Ring | BodyRole::Sun);
-        for local in 0..4 {
-            let i = body.first_dof + local;
+        let central = body.role.is_central();
+        for (local, i) in body.dofs.iter().enumerate().filter_map(|(l, d)| d.map(|i| (l, i))) {
             let p: f64 =
                 range.clone().map(|r| system.mass[i] * modes.entry(i, r).powi(2)).sum::<f64>() / count;
             match (central, local) {
@@ -57,7 +56,7 @@ pub(super) fn energy_shares(system: &System, modes: &UndampedModes, range: Range
     for e in &system.elements {
         let v = strain(&e.g, e.stiffness_n_per_m);
         match e.kind {
-            ElementKind::Support => out.supports += v,
+            ElementKind::Support | ElementKind::Bearing => out.supports += v,
             ElementKind::Coupling => out.couplings += v,
             ElementKind::Shaft => out.shafts += v,
         }

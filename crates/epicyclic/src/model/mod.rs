@@ -3,12 +3,17 @@
 //! Presets are data: [`preset`] returns a [`TrainSpec`]; the `paper` preset is also shipped as
 //! `examples/paper.toml` and parses to the identical model.
 
+pub mod kinematics;
+mod lower;
 mod overrides;
 mod spec;
+pub mod topology;
 mod train;
 mod validate;
 
+pub use lower::lower_star;
 pub use spec::*;
+pub use topology::{topology_preset, Topology, TopologySpec, TOPOLOGY_PRESETS};
 pub use train::*;
 
 /// Errors of the model layer: parsing, overrides and validation.

@@ -5,32 +5,46 @@
 //! a misspelt path is an error that names it.
 
 use super::{ModelError, TrainSpec};
+use serde::{de::DeserializeOwned, Serialize};
 use toml::{Table, Value};
 
 impl TrainSpec {
     /// Returns a copy with the field at `path` set to `value` (TOML syntax).
     pub fn with_override(&self, path: &str, value: &str) -> Result<Self, ModelError> {
-        let fail = |reason: String| ModelError::Override { assignment: format!("{path}={value}"), reason };
-        let text = self.to_toml_string()?;
-        let mut root: Table = toml::from_str(&text).map_err(|e| fail(e.to_string()))?;
-        let new_value = parse_value(value);
-        set_path(&mut root, path, new_value).map_err(fail)?;
-        let spec: TrainSpec =
-            Value::Table(root).try_into().map_err(|e: toml::de::Error| fail(e.to_string()))?;
-        Ok(spec)
+        override_serde(self, path, value)
     }
 
     /// Applies `PATH=VALUE` assignments in order.
     pub fn with_assignments<S: AsRef<str>>(&self, assignments: &[S]) -> Result<Self, ModelError> {
         assignments.iter().try_fold(self.clone(), |spec, a| {
-            let a = a.as_ref();
-            let (path, value) = a.split_once('=').ok_or_else(|| ModelError::Override {
-                assignment: a.to_string(),
-                reason: "expected PATH=VALUE".to_string(),
-            })?;
-            spec.with_override(path.trim(), value.trim())
+            let (path, value) = split_assignment(a.as_ref())?;
+            spec.with_override(path, value)
         })
     }
+}
+
+/// `PATH=VALUE` split at the first `=`, both sides trimmed.
+pub(crate) fn split_assignment(a: &str) -> Result<(&str, &str), ModelError> {
+    let (path, value) = a.split_once('=').ok_or_else(|| ModelError::Override {
+        assignment: a.to_string(),
+        reason: "expected PATH=VALUE".to_string(),
+    })?;
+    Ok((path.trim(), value.trim()))
+}
+
+/// A copy of any model spec with the field at `path` set to `value`, through the TOML tree and
+/// back through the strict parser (the star spec and the topology spec share it).
+pub(crate) fn override_serde<T: Serialize + DeserializeOwned>(
+    spec: &T,
+    path: &str,
+    value: &str,
+) -> Result<T, ModelError> {
+    let fail = |reason: String| ModelError::Override { assignment: format!("{path}={value}"), reason };
+    let text = toml::to_string(spec).map_err(|e| ModelError::Parse(e.to_string()))?;
+    let mut root: Table = toml::from_str(&text).map_err(|e| fail(e.to_string()))?;
+    let new_value = parse_value(value);
+    set_path(&mut root, path, new_value).map_err(fail)?;
+    Value::Table(root).try_into().map_err(|e: toml::de::Error| fail(e.to_string()))
 }
 
 fn parse_value(text: &str) -> Value {
