@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use epicyclic::model::{preset, GearTrain, TrainSpec};
+use epicyclic::model::{preset, topology_preset, GearTrain, TopologySpec, TrainSpec};
 use std::path::PathBuf;
 
 /// Bad user input: reported with exit code 2.
@@ -40,6 +40,29 @@ impl ModelArgs {
         }
     }
 
+    /// The model in the topology form (PLANETARY.md §1.2), with the overrides applied, when the
+    /// preset is a planetary one or the file has `[[member]]` tables; `None` for a star model.
+    pub fn topology(&self) -> Result<Option<TopologySpec>> {
+        let base = match (&self.model, self.preset.as_deref()) {
+            (Some(path), _) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
+                let is_topology = text.parse::<toml::Table>().is_ok_and(|t| t.contains_key("member"));
+                if !is_topology {
+                    return Ok(None);
+                }
+                TopologySpec::from_toml_str(&text)
+                    .map_err(|e| InputError(format!("{}: {e}", path.display())))?
+            }
+            (None, Some(name)) => match topology_preset(name) {
+                Some(spec) => spec.map_err(|e| InputError(e.to_string()))?,
+                None => return Ok(None),
+            },
+            (None, None) => return Ok(None),
+        };
+        Ok(Some(base.with_assignments(&self.set).map_err(|e| InputError(e.to_string()))?))
+    }
+
     /// Loads the spec and applies the overrides (no validation yet).
     pub fn spec(&self) -> Result<TrainSpec> {
         let base = match &self.model {
@@ -68,6 +91,11 @@ impl ModelArgs {
 
 /// `epicyclic show-model`: the resolved model as TOML.
 pub fn show_model(args: &ModelArgs) -> Result<()> {
+    if let Some(spec) = args.topology()? {
+        spec.validate().map_err(|e| InputError(e.to_string()))?;
+        let text = spec.to_toml_string().context("writing the model as TOML")?;
+        return crate::output::print_stdout(&text);
+    }
     let (spec, _) = args.load()?;
     let resolved = spec.resolved().map_err(|e| InputError(e.to_string()))?;
     let text = resolved.to_toml_string().context("writing the model as TOML")?;

@@ -8,6 +8,7 @@ mod input;
 mod modes;
 mod output;
 mod paper;
+mod planetary_cmd;
 mod plot;
 mod run_cmd;
 mod simulate_cmd;
@@ -55,6 +56,11 @@ fn main() {
         Command::Presets => {
             let list: String =
                 epicyclic::model::PRESETS.iter().map(|(name, d)| format!("{name:<14} {d}\n")).collect();
+            let list = list
+                + &epicyclic::model::TOPOLOGY_PRESETS
+                    .iter()
+                    .map(|(name, d)| format!("{name:<14} {d}\n"))
+                    .collect::<String>();
             output::print_stdout(&list)
         }
         Command::ShowModel(args) => input::show_model(&args),

@@ -51,10 +51,49 @@ pub struct ModesArgs {
     /// the lowest natural frequency (and at least 1.2 times the operating speed).
     #[arg(long, value_name = "X")]
     speed_max_rpm: Option<f64>,
+    /// Campbell diagram of a planetary (topology) model: MIN:MAX:COUNT speeds in r/min of the
+    /// input (of the carrier when no member is an input); writes campbell.csv (and campbell.png /
+    /// .svg with --plot) into --out.
+    #[arg(long, value_name = "MIN:MAX:COUNT")]
+    campbell: Option<String>,
+}
+
+/// What the planetary path needs of the `modes` arguments.
+pub struct ModesOptions<'a> {
+    /// Number of modes to list.
+    pub count: Option<usize>,
+    /// Output directory.
+    pub out: Option<&'a Path>,
+    /// Draw plots.
+    pub plot: bool,
+    /// JSON on stdout.
+    pub json: bool,
+    /// Campbell request.
+    pub campbell: Option<&'a str>,
 }
 
 /// Runs `epicyclic modes`.
 pub fn run(args: &ModesArgs) -> Result<()> {
+    if let Some(spec) = args.model.topology()? {
+        if args.count == Some(0) {
+            return Err(InputError("--count must be at least 1".into()).into());
+        }
+        let opts = ModesOptions {
+            count: args.count,
+            out: args.out.as_deref(),
+            plot: args.plot,
+            json: args.format == Format::Json,
+            campbell: args.campbell.as_deref(),
+        };
+        return crate::planetary_cmd::modes(&args.model, &spec, &opts);
+    }
+    if args.campbell.is_some() {
+        return Err(InputError(
+            "--campbell needs a planetary (topology) model; star models use the resonance map (--plot)"
+                .into(),
+        )
+        .into());
+    }
     let (_, train) = args.model.load()?;
     let system = assemble(&train).map_err(|e| InputError(e.to_string()))?;
     let analysis = ModalAnalysis::new(&system).context("modal analysis")?;
@@ -517,7 +556,7 @@ mod tests {
 
     fn args(out: Option<PathBuf>, count: Option<usize>, speed_max_rpm: Option<f64>) -> ModesArgs {
         let model = ModelArgs { model: None, preset: None, set: Vec::new() };
-        ModesArgs { model, count, format: Format::Json, out, plot: true, speed_max_rpm }
+        ModesArgs { model, count, format: Format::Json, out, plot: true, speed_max_rpm, campbell: None }
     }
 
     #[test]

@@ -37,6 +37,9 @@ pub struct RunArgs {
 
 /// Runs `epicyclic run`.
 pub fn run(args: &RunArgs) -> Result<()> {
+    if let Some(spec) = args.model.topology()? {
+        return crate::planetary_cmd::run(args, &spec);
+    }
     let (spec, _) = args.model.load()?;
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
     let run = PeriodicRun::with_options(&spec, options).context("exact periodic solution")?;

@@ -2,7 +2,7 @@
 //! [`System`] → exact periodic steady state → load sharing per mesh group (PLANETARY.md §4.3,
 //! §7).
 
-use crate::assembly::{assemble_topology, AssemblyError, CarrierFrame, System};
+use crate::assembly::{assemble_topology, AssemblyError, System};
 use crate::math::{is_positive_definite, symmetric_eigen, Matrix};
 use crate::model::{Topology, TopologySpec};
 use crate::run::{Error, RunOptions, SteadyState};
@@ -53,25 +53,11 @@ pub(crate) fn free_rotations(system: &System, k: &Matrix) -> usize {
     ev.iter().filter(|&&v| v.abs() <= 1e-10 * top).count()
 }
 
-/// K without the centripetal term: K_eff + Ω² K_Ω.
-pub(crate) fn stiffness_at_rest(system: &System) -> Matrix {
-    let mut k = system.stiffness.clone();
-    if let Some(f) = &system.frame {
-        let d = CarrierFrame::centripetal(&system.bodies, system.dof_count());
-        for (b, w) in system.bodies.iter().zip(&f.body_speed_rad_per_s) {
-            for i in [b.dofs[1], b.dofs[2]].into_iter().flatten() {
-                k.add(i, i, w * w * d[i]);
-            }
-        }
-    }
-    k
-}
-
 fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
     if is_positive_definite(&system.stiffness) {
         return Ok(());
     }
-    let k0 = stiffness_at_rest(system);
+    let k0 = system.stiffness_at_rest();
     let r = free_rotations(system, &k0);
     let hint = if r > 0 {
         format!(

@@ -347,6 +347,20 @@ impl System {
         &self.damping
     }
 
+    /// K without the centripetal term, K_eff + Σ_j Ω_j² K_Ω,j (the at-rest stiffness whose null
+    /// space holds the rigid-body modes, PLANETARY §5.2) [N/m].
+    pub fn stiffness_at_rest(&self) -> Matrix {
+        let mut k = self.stiffness.clone();
+        if let Some(f) = &self.frame {
+            for (b, w) in self.bodies.iter().zip(&f.body_speed_rad_per_s) {
+                for i in [b.dofs[1], b.dofs[2]].into_iter().flatten() {
+                    k.add(i, i, w * w * b.mass_kg);
+                }
+            }
+        }
+        k
+    }
+
     /// True when no frame turns, so C_eff is symmetric.
     pub fn is_symmetric(&self) -> bool {
         self.frame.as_ref().is_none_or(|f| f.is_fixed())

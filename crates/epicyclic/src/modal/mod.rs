@@ -51,11 +51,13 @@
 
 mod classify;
 mod damped;
+mod gyroscopic;
 mod resonance;
 mod undamped;
 
 pub use classify::{classify, group_by_frequency};
 pub use damped::DampedEigenvalue;
+pub use gyroscopic::{train_modes, TrainMode, TrainModeClass, TrainModes, Whirl};
 pub use resonance::{train_excitations, Crossing, Excitation, ExcitationKind, ResonanceMap};
 pub use undamped::{undamped_modes, UndampedModes};
 

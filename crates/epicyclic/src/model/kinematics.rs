@@ -151,14 +151,11 @@ fn eliminate(a: &[Vec<f64>], b: &[f64], n: usize) -> (usize, Option<Vec<f64>>) {
             continue;
         }
         m.swap(row, p);
-        for i in 0..m.len() {
-            if i != row {
-                let f = m[i][col] / m[row][col];
-                if f != 0.0 {
-                    for k in col..=n {
-                        m[i][k] -= f * m[row][k];
-                    }
-                }
+        let pivot = m[row].clone();
+        for (i, r) in m.iter_mut().enumerate() {
+            let f = r[col] / pivot[col];
+            if i != row && f != 0.0 {
+                r.iter_mut().zip(&pivot).skip(col).for_each(|(v, p)| *v -= f * p);
             }
         }
         pivots.push(col);
