@@ -32,7 +32,7 @@ impl PlanetaryRun {
             &system,
             topology.planet_sets.first().map_or(0.0, |_| topology.carrier_speed_rad_per_s(0)),
         )?;
-        let steady = SteadyState::of(&system, options)?;
+        let steady = SteadyState::of_constant_if_static(&system, options)?;
         Ok(Self { topology, system, steady })
     }
 }
@@ -54,17 +54,17 @@ pub(crate) fn free_rotations(system: &System, k: &Matrix) -> usize {
 }
 
 fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
-    if is_positive_definite(&system.stiffness) {
-        return Ok(());
-    }
-    let k0 = system.stiffness_at_rest();
-    let r = free_rotations(system, &k0);
-    let hint = if r > 0 {
-        format!(
+    let r = free_rotations(system, &system.stiffness_at_rest());
+    if r > 0 {
+        let hint = format!(
             "train has {r} free rotation(s): give it as many torsional references (held members, shafts) as its mobility, or use `modes`, which reports rigid-body modes"
-        )
-    } else {
-        format!("centripetal softening exceeds support stiffness at Ω_c = {carrier_speed:.4} rad/s")
-    };
-    Err(AssemblyError::Singular { hint })
+        );
+        return Err(AssemblyError::Singular { hint });
+    }
+    if !is_positive_definite(&system.stiffness) {
+        let hint =
+            format!("centripetal softening exceeds support stiffness at Ω_c = {carrier_speed:.4} rad/s");
+        return Err(AssemblyError::Singular { hint });
+    }
+    Ok(())
 }

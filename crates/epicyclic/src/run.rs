@@ -92,8 +92,18 @@ pub struct SteadyState {
 impl SteadyState {
     /// Solves and samples `system` (the common period, `options` samples per fastest period).
     pub fn of(system: &System, options: RunOptions) -> Result<Self, Error> {
+        Self::sampled(system, options, false)
+    }
+
+    /// As [`SteadyState::of`], but a response without harmonics (constant in the carrier frame)
+    /// is one sample of the static state instead of a sampled common period.
+    pub fn of_constant_if_static(system: &System, options: RunOptions) -> Result<Self, Error> {
+        Self::sampled(system, options, true)
+    }
+
+    fn sampled(system: &System, options: RunOptions, collapse: bool) -> Result<Self, Error> {
         let solution = PeriodicSolution::solve(system)?;
-        if solution.harmonics.is_empty() && !solution.period_s.is_finite() {
+        if solution.harmonics.is_empty() && (collapse || !solution.period_s.is_finite()) {
             // a train at rest (or turning without excitation): the static state is the answer
             let forces = vec![solution.mean.mesh_forces_n.clone()];
             let sharing = LoadSharing::from_samples(system, &[0.0], &forces)?;

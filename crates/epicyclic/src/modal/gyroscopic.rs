@@ -116,7 +116,7 @@ pub fn train_modes(system: &System) -> Result<TrainModes, ModalError> {
             raw.push((lam[r].sqrt(), v));
         }
     } else {
-        max_re = gyroscopic(system, &s, &psi, &flex, &mut raw)?;
+        max_re = gyroscopic(system, &s, (&lam, &psi), &flex, &mut raw)?;
     }
     raw.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut modes: Vec<TrainMode> = Vec::new();
@@ -187,11 +187,15 @@ fn project(a: &Matrix, psi: &Matrix, cols: &[usize]) -> Matrix {
     out
 }
 
-/// Gyroscopic modes on the complement of the rigid modes; returns max |Re λ|/|λ|.
+/// Gyroscopic modes on the complement of the rigid modes; returns max |Re λ|/|λ|_max.
+///
+/// In the at-rest modal coordinates η (q = S ψ η, ψᵀ S K S ψ = Ω₀²) the state `(Ω₀ η, η̇)` obeys
+/// `[[0, Ω₀], [−K̂_eff Ω₀⁻¹, −Ĉ_eff]]`: every entry is of the size of a frequency instead of ω²,
+/// so the eigenvalues are accurate to about ε ω_max (as `damped.rs` does for Ω_c = 0).
 fn gyroscopic(
     system: &System,
     s: &[f64],
-    psi: &Matrix,
+    (lam, psi): (&[f64], &Matrix),
     flex: &[usize],
     out: &mut Vec<(f64, Vec<Complex>)>,
 ) -> Result<f64, ModalError> {
@@ -199,11 +203,15 @@ fn gyroscopic(
     let r = flex.len();
     let k = project(&scaled(system.stiffness_eff(), s), psi, flex);
     let c = project(&scaled(system.damping_eff(), s), psi, flex);
+    let w0: Vec<f64> = flex.iter().map(|&f| lam[f].max(0.0).sqrt()).collect();
+    if let Some(i) = w0.iter().position(|&w| w == 0.0) {
+        return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[flex[i]] });
+    }
     let mut a = Matrix::zeros(2 * r, 2 * r);
     for i in 0..r {
-        a.set(i, r + i, 1.0);
-        for j in 0..r {
-            a.set(r + i, j, -k.get(i, j));
+        a.set(i, r + i, w0[i]);
+        for (j, wj) in w0.iter().enumerate() {
+            a.set(r + i, j, -k.get(i, j) / wj);
             a.set(r + i, r + j, -c.get(i, j));
         }
     }
@@ -215,11 +223,11 @@ fn gyroscopic(
         if lam.im <= 0.0 {
             continue;
         }
-        // physical shape φ = S T v[..r]
+        // physical shape φ = S ψ η with η = z₁ / Ω₀
         let phi = (0..n)
             .map(|i| {
                 let (re, im) = flex.iter().enumerate().fold((0.0, 0.0), |(re, im), (c, &col)| {
-                    let t = psi.get(i, col);
+                    let t = psi.get(i, col) / w0[c];
                     (re + t * v[c].re, im + t * v[c].im)
                 });
                 Complex { re: s[i] * re, im: s[i] * im }

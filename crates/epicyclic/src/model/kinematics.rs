@@ -114,6 +114,20 @@ pub fn solve(
     })
 }
 
+/// The kinematics of a train at rest: every speed zero, the ideal torques and mobility as for a
+/// turning train.
+pub fn at_rest(members: &[MemberKin], sets: usize, meshes: &[MeshKin]) -> Kinematics {
+    let n = members.len() + sets;
+    let rows = willis_rows(members, meshes, n);
+    Kinematics {
+        member_ratio: vec![0.0; members.len()],
+        planet_ratio: vec![0.0; sets],
+        rational: None,
+        ideal_torque_nm: ideal_torques(members, &rows, sets),
+        mobility: n - rank(&rows, n),
+    }
+}
+
 fn willis_rows(members: &[MemberKin], meshes: &[MeshKin], n: usize) -> Vec<Vec<f64>> {
     meshes
         .iter()

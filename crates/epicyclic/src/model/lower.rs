@@ -154,7 +154,7 @@ pub fn lower_star(train: &GearTrain) -> Topology {
 
 fn star_kinematics(members: &[Member], set: &PlanetSet) -> kinematics::Kinematics {
     // ring input, carrier held: a validated star train always has unique kinematics
-    solve_kinematics(members, std::slice::from_ref(set)).unwrap_or_else(|_| kinematics::Kinematics {
+    solve_kinematics(members, std::slice::from_ref(set), 1.0).unwrap_or_else(|_| kinematics::Kinematics {
         member_ratio: vec![0.0; members.len()],
         planet_ratio: vec![0.0],
         rational: None,

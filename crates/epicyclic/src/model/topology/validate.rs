@@ -95,7 +95,7 @@ impl TopologySpec {
             ));
         }
         let members: Vec<Member> = centrals.into_iter().map(|c| c.member).collect();
-        let kinematics = solve_kinematics(&members, &sets)?;
+        let kinematics = solve_kinematics(&members, &sets, speed)?;
         let mut warnings = Vec::new();
         let references = members.iter().filter(|m| m.reference.is_some() || m.held != Held::No).count();
         if references > kinematics.mobility {
@@ -691,9 +691,13 @@ fn check_frames(sets: &[PlanetSet], centrals: &[Central]) -> Result<(), ModelErr
 }
 
 /// Willis speeds, ideal torques and mobility of validated members and planet sets.
+///
+/// A train at rest (reference speed 0) may leave speeds undetermined, as a modal model with no
+/// member held does; its speeds are then all zero.
 pub(crate) fn solve_kinematics(
     members: &[Member],
     sets: &[PlanetSet],
+    speed_rad_per_s: f64,
 ) -> Result<kinematics::Kinematics, ModelError> {
     let size = |teeth: Option<u32>, r: f64| teeth.map_or(r, f64::from);
     let kin: Vec<MemberKin> = members
@@ -734,7 +738,11 @@ pub(crate) fn solve_kinematics(
             ));
         }
     }
-    kinematics::solve(&kin, sets.len(), &meshes, reference).map_err(|e| match e {
+    let solved = kinematics::solve(&kin, sets.len(), &meshes, reference);
+    if let (Err(KinematicsError::UnderConstrained(_)), true) = (&solved, speed_rad_per_s == 0.0) {
+        return Ok(kinematics::at_rest(&kin, sets.len(), &meshes));
+    }
+    solved.map_err(|e| match e {
         KinematicsError::UnderConstrained(names) => invalid(
             "member[].role",
             format!("free members {}", names.join(", ")),
