@@ -89,6 +89,9 @@ impl<'a> Evaluator<'a> {
             let f = e.stiffness_n_per_m * e.g.dot(q) + e.damping_ns_per_m * e.g.dot(v);
             e.g.axpy(f, out);
         }
+        if let Some(frame) = &self.system.frame {
+            frame.add_force(&self.system.bodies, q, v, out);
+        }
         for m in 0..self.system.meshes.len() {
             let mesh = &self.system.meshes[m];
             let (e, de) = self.mesh_error(m);

@@ -33,6 +33,18 @@ impl CarrierFrame {
         }
     }
 
+    /// out += Ω G q̇ − Ω² K_Ω q: the frame terms of the internal force (the same terms
+    /// [`CarrierFrame::add_terms`] puts into the matrices), allocation-free.
+    pub fn add_force(&self, bodies: &[Body], q: &[f64], v: &[f64], out: &mut [f64]) {
+        for (b, &w) in bodies.iter().zip(&self.body_speed_rad_per_s) {
+            if let (Some(x), Some(y), true) = (b.dofs[1], b.dofs[2], w != 0.0) {
+                let m = b.mass_kg;
+                out[x] += -w * w * m * q[x] - 2.0 * m * w * v[y];
+                out[y] += -w * w * m * q[y] + 2.0 * m * w * v[x];
+            }
+        }
+    }
+
     /// The gyroscopic matrix G (without Ω) of `bodies` over `n` DOFs: skew, 2m on (y, x).
     pub fn gyroscopic(bodies: &[Body], n: usize) -> Matrix {
         let mut g = Matrix::zeros(n, n);
