@@ -229,7 +229,14 @@ pub fn modes(model: &ModelArgs, spec: &TopologySpec, opts: &crate::modes::ModesO
     );
     s += "  mode  frequency [Hz]  mult  class\n";
     for r in &report.modes {
-        s += &format!("  {:>4}  {:>14.3}  {:>4}  {:?}\n", r.mode, r.frequency_hz, r.multiplicity, r.class);
+        let class = serde_json::to_string(&r.class).unwrap_or_default();
+        s += &format!(
+            "  {:>4}  {:>14.3}  {:>4}  {}\n",
+            r.mode,
+            r.frequency_hz,
+            r.multiplicity,
+            class.trim_matches('"')
+        );
     }
     print_stdout(&s)
 }
