@@ -41,6 +41,8 @@ struct Builder<'a> {
     /// Body index of planet (set, step, planet).
     planet_body: Vec<Vec<Vec<usize>>>,
     rotors: Rotors,
+    /// The rotating frames, computed once.
+    rotor_frames: Vec<Rotor>,
     n: usize,
 }
 
@@ -56,7 +58,7 @@ pub fn assemble_topology(topo: &Topology) -> System {
     elements.extend(b.references());
     let (meshes, stages) = b.meshes();
     let loads = b.loads();
-    let rotors = b.rotor_list();
+    let rotors = b.rotor_frames.clone();
     let frame_speed = topo.planet_sets.first().map_or(0.0, |_| topo.carrier_speed_rad_per_s(0));
     let n = b.n;
     let mut system = System {
@@ -88,7 +90,17 @@ pub fn assemble_topology(topo: &Topology) -> System {
 impl<'a> Builder<'a> {
     fn new(topo: &'a Topology) -> Self {
         let rotors = Rotors { members: topo.members.len(), sets: topo.planet_sets.len() };
-        Self { topo, bodies: Vec::new(), member_body: Vec::new(), planet_body: Vec::new(), rotors, n: 0 }
+        let mut b = Self {
+            topo,
+            bodies: Vec::new(),
+            member_body: Vec::new(),
+            planet_body: Vec::new(),
+            rotors,
+            rotor_frames: Vec::new(),
+            n: 0,
+        };
+        b.rotor_frames = b.rotor_list();
+        b
     }
 
     fn push(
@@ -490,8 +502,7 @@ impl<'a> Builder<'a> {
     }
 
     fn rotor_ratio(&self, r: usize) -> f64 {
-        let list = self.rotor_list();
-        list[r].ratio()
+        self.rotor_frames[r].ratio()
     }
 
     /// §6.1: σ × the vector errors of both bodies through the (g_x, g_y) of each, the constant
