@@ -1,10 +1,18 @@
 //! `epicyclic`: the command-line front end. Parses arguments, loads models, runs the library and
-//! writes tables, CSV and JSON. Exit code 2 means bad input (with a message naming the field);
-//! exit code 1 means a failure while running.
+//! writes tables, CSV and JSON. Exit codes: [`exit`] (0 success, 2 unusable input or model,
+//! 1 internal or numerical failure).
 
+mod exit;
 mod export;
 mod history_plot;
 mod input;
+mod mc;
+mod mc_design;
+#[cfg(feature = "parquet")]
+mod mc_parquet;
+mod mc_plot;
+mod mc_report;
+mod mc_store;
 mod modes;
 mod output;
 mod paper;
@@ -12,6 +20,7 @@ mod planetary_cmd;
 mod plot;
 mod run_cmd;
 mod simulate_cmd;
+mod stiffness_cmd;
 mod sweep;
 mod sweep_plot;
 mod verify;
@@ -20,7 +29,7 @@ use clap::{Parser, Subcommand};
 
 /// Dynamic load sharing of star gear trains with asymmetric helical teeth.
 #[derive(Parser)]
-#[command(name = "epicyclic", version, about, long_about = None)]
+#[command(name = "epicyclic", version, about, long_about = None, after_help = exit::HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -45,8 +54,15 @@ enum Command {
     Paper(paper::PaperArgs),
     /// Natural frequencies, mode classes and the resonance map.
     Modes(modes::ModesArgs),
+    /// Mesh stiffness from geometry: ISO 6336-1 Method B and the potential-energy k(τ), per flank,
+    /// for the model's meshes or one gear pair (--pair FILE).
+    Stiffness(stiffness_cmd::StiffnessArgs),
     /// Write M, C, K, the mesh vectors and the excitation terms as JSON (for cross-checks).
     ExportSystem(export::ExportArgs),
+    /// Tolerance Monte Carlo: the LSC distribution over built gearboxes, against K_γ.
+    Mc(mc::McArgs),
+    /// Inverse design: the loosest ISO 1328 class per gear kind meeting a target quantile.
+    McDesign(mc_design::DesignArgs),
 }
 
 fn main() {
@@ -70,6 +86,9 @@ fn main() {
         Command::Paper(args) => paper::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::ExportSystem(args) => export::run(&args),
+        Command::Mc(args) => mc::run(&args),
+        Command::McDesign(args) => mc_design::run(&args),
+        Command::Stiffness(args) => stiffness_cmd::run(&args),
     };
     if let Err(err) = result {
         // `epicyclic run | head` closes the pipe early: that is not an error of ours
@@ -80,7 +99,6 @@ fn main() {
             std::process::exit(0);
         }
         eprintln!("error: {err:#}");
-        let code = if err.chain().any(|c| c.is::<input::InputError>()) { 2 } else { 1 };
-        std::process::exit(code);
+        std::process::exit(exit::code(&err));
     }
 }

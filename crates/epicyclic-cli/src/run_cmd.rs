@@ -1,7 +1,7 @@
 //! `epicyclic run`: the exact periodic steady state of a linear model and its load sharing.
 
 use crate::input::ModelArgs;
-use crate::output::{ensure_dir, finish, write_time_series, History, Summary};
+use crate::output::{ensure_dir, finish, print_result_warnings, write_time_series, History, Summary};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use epicyclic::{PeriodicRun, RunOptions};
@@ -35,31 +35,76 @@ pub struct RunArgs {
     pub samples_per_fastest_period: usize,
 }
 
-/// Runs `epicyclic run`.
+/// What a periodic run produced, whichever solver.
+struct Outcome<'a> {
+    method: &'a str,
+    plot_suffix: &'a str,
+    train: &'a epicyclic::model::GearTrain,
+    system: &'a epicyclic::assembly::System,
+    sharing: &'a epicyclic::analysis::LoadSharing,
+    times_s: &'a [f64],
+    forces_n: &'a [Vec<f64>],
+}
+
+/// Runs `epicyclic run`: the exact harmonic solution for constant stiffness, monodromy shooting
+/// over the mesh period (`TimeVaryingRun`) for linear meshes with time-varying stiffness.
 pub fn run(args: &RunArgs) -> Result<()> {
     if let Some(spec) = args.model.topology()? {
         return crate::planetary_cmd::run(args, &spec);
     }
-    let (spec, _) = args.model.load()?;
+    let (spec, train) = args.model.load()?;
+    if train.is_linear_time_periodic() {
+        let run = epicyclic::TimeVaryingRun::new(&spec, epicyclic::DEFAULT_STEPS_PER_MESH_PERIOD)
+            .context("periodic solution with time-varying stiffness")?;
+        return report(
+            args,
+            &Outcome {
+                method: epicyclic::summary::TIME_VARYING_METHOD,
+                plot_suffix: "periodic, time-varying stiffness",
+                train: &run.train,
+                system: &run.system,
+                sharing: &run.sharing,
+                times_s: &run.times_s,
+                forces_n: &run.mesh_forces_n,
+            },
+        );
+    }
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
     let run = PeriodicRun::with_options(&spec, options).context("exact periodic solution")?;
-    let summary = Summary::new(
+    report(
+        args,
+        &Outcome {
+            method: "exact periodic steady state",
+            plot_suffix: "exact periodic",
+            train: &run.train,
+            system: &run.system,
+            sharing: &run.sharing,
+            times_s: &run.times_s,
+            forces_n: &run.mesh_forces_n,
+        },
+    )
+}
+
+fn report(args: &RunArgs, o: &Outcome) -> Result<()> {
+    let mut summary = Summary::new(
         args.model.label(),
-        "exact periodic steady state",
-        &run.train,
-        Ok(&run.sharing),
-        run.sharing.window_s,
-        run.times_s.len(),
+        o.method,
+        o.train,
+        Ok(o.sharing),
+        o.sharing.window_s,
+        o.times_s.len(),
     );
+    summary.check_validity(o.system, o.sharing);
+    print_result_warnings(&summary);
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
-        write_time_series(&dir.join("timeseries.csv"), &run.system, &run.times_s, &run.mesh_forces_n)?;
+        write_time_series(&dir.join("timeseries.csv"), o.system, o.times_s, o.forces_n)?;
     }
     let plot = args.plot.then(|| History {
-        system: &run.system,
-        label: format!("{} (exact periodic)", args.model.label()),
-        times_s: &run.times_s,
-        forces_n: &run.mesh_forces_n,
+        system: o.system,
+        label: format!("{} ({})", args.model.label(), o.plot_suffix),
+        times_s: o.times_s,
+        forces_n: o.forces_n,
     });
     finish(&summary, args.out.as_deref(), plot, args.format == Format::Json)
 }

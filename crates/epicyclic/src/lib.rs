@@ -18,6 +18,7 @@
 pub mod analysis;
 pub mod assembly;
 pub mod contact;
+pub mod diagnose;
 pub mod gear;
 pub mod math;
 pub mod mesh;
@@ -25,8 +26,14 @@ pub mod modal;
 pub mod model;
 pub mod solve;
 pub mod study;
+pub mod summary;
+pub mod validity;
 
 mod planetary;
 mod run;
 pub use planetary::PlanetaryRun;
 pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun, SteadyState};
+mod run_request;
+pub use run_request::{method_label, SimulationRequest};
+mod run_tv;
+pub use run_tv::{TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD};
