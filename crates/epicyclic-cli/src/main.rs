@@ -16,6 +16,7 @@ mod mc_store;
 mod modes;
 mod output;
 mod paper;
+mod planetary_cmd;
 mod plot;
 mod run_cmd;
 mod simulate_cmd;
@@ -71,6 +72,11 @@ fn main() {
         Command::Presets => {
             let list: String =
                 epicyclic::model::PRESETS.iter().map(|(name, d)| format!("{name:<14} {d}\n")).collect();
+            let list = list
+                + &epicyclic::model::TOPOLOGY_PRESETS
+                    .iter()
+                    .map(|(name, d)| format!("{name:<14} {d}\n"))
+                    .collect::<String>();
             output::print_stdout(&list)
         }
         Command::ShowModel(args) => input::show_model(&args),

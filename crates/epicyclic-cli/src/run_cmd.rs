@@ -49,6 +49,9 @@ struct Outcome<'a> {
 /// Runs `epicyclic run`: the exact harmonic solution for constant stiffness, monodromy shooting
 /// over the mesh period (`TimeVaryingRun`) for linear meshes with time-varying stiffness.
 pub fn run(args: &RunArgs) -> Result<()> {
+    if let Some(spec) = args.model.topology()? {
+        return crate::planetary_cmd::run(args, &spec);
+    }
     let (spec, train) = args.model.load()?;
     if train.is_linear_time_periodic() {
         let run = epicyclic::TimeVaryingRun::new(&spec, epicyclic::DEFAULT_STEPS_PER_MESH_PERIOD)

@@ -159,6 +159,7 @@ fn support_key(system: &System, body: usize) -> String {
         BodyRole::Sun => "sun".into(),
         BodyRole::SmallStar(_) => "small_star".into(),
         BodyRole::LargeStar(_) => "large_star".into(),
+        BodyRole::Member(_) | BodyRole::Planet { .. } => system.bodies[body].name.clone(),
     }
 }
 
@@ -169,6 +170,7 @@ fn body_words(system: &System, body: usize) -> String {
         BodyRole::Sun => "the sun".into(),
         BodyRole::SmallStar(i) => format!("small star {}", i + 1),
         BodyRole::LargeStar(i) => format!("large star {}", i + 1),
+        BodyRole::Member(_) | BodyRole::Planet { .. } => system.bodies[body].name.clone(),
     }
 }
 
@@ -178,7 +180,7 @@ fn shares(system: &System, v: &[f64]) -> Vec<[f64; 4]> {
     system
         .bodies
         .iter()
-        .map(|b| std::array::from_fn(|k| v.get(b.first_dof + k).map_or(0.0, |a| a * a / total)))
+        .map(|b| std::array::from_fn(|k| b.dofs[k].and_then(|i| v.get(i)).map_or(0.0, |a| a * a / total)))
         .collect()
 }
 

@@ -29,9 +29,11 @@ pub mod study;
 pub mod summary;
 pub mod validity;
 
+mod planetary;
 mod run;
+pub use planetary::PlanetaryRun;
+pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun, SteadyState};
 mod run_request;
-pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun};
 pub use run_request::{method_label, SimulationRequest};
 mod run_tv;
 pub use run_tv::{TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD};

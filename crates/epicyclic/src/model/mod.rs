@@ -3,18 +3,23 @@
 //! Presets are data: [`preset`] returns a [`TrainSpec`]; the `paper` preset is also shipped as
 //! `examples/paper.toml` and parses to the identical model.
 
+pub mod kinematics;
+mod lower;
 mod number;
 mod overrides;
 mod pair;
 mod spec;
 mod stiffness;
+pub mod topology;
 mod train;
 mod validate;
 
+pub use lower::lower_star;
 pub use number::{human_list, human_number};
 pub use pair::{PairKind, PairSpec};
 pub use spec::*;
 pub use stiffness::iso_breakdown;
+pub use topology::{topology_preset, Topology, TopologySpec, TOPOLOGY_PRESETS};
 pub use train::*;
 
 /// Errors of the model layer: parsing, overrides and validation.
