@@ -86,15 +86,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
 }
 
 fn report(args: &RunArgs, o: &Outcome) -> Result<()> {
-    let mut summary = Summary::new(
-        args.model.label(),
-        o.method,
-        o.train,
-        Ok(o.sharing),
-        o.sharing.window_s,
-        o.times_s.len(),
-    );
-    summary.check_validity(o.system, o.sharing);
+    let summary =
+        Summary::steady(args.model.label(), o.method, o.train, o.system, o.sharing, o.times_s.len());
     print_result_warnings(&summary);
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;

@@ -76,6 +76,33 @@ fn summary_json(summary: &RunSummary<'_>) -> PyResult<String> {
     serde_json::to_string_pretty(summary).map_err(|e| solve_error(format!("serialising the summary: {e}")))
 }
 
+/// A steady-state run as the Python layer sees it, whichever solver produced it.
+struct Steady<'a> {
+    system: &'a System,
+    sharing: &'a LoadSharing,
+    times_s: &'a [f64],
+    forces_n: &'a [Vec<f64>],
+    period_s: f64,
+    wall_time_s: f64,
+}
+
+/// The result dictionary of `run`: summary JSON, samples, names and load sharing.
+fn steady_dict<'py>(
+    py: Python<'py>,
+    summary: &RunSummary<'_>,
+    s: &Steady<'_>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("summary_json", summary_json(summary)?)?;
+    out.set_item("times_s", vector(py, s.times_s.to_vec()))?;
+    out.set_item("mesh_forces_n", matrix(py, s.forces_n, s.system.meshes.len())?)?;
+    out.set_item("period_s", s.period_s)?;
+    out.set_item("wall_time_s", s.wall_time_s)?;
+    put_names(&out, s.system)?;
+    put_sharing(py, &out, s.sharing)?;
+    Ok(out)
+}
+
 /// The exact periodic steady state of `model` (`epicyclic run`).
 #[pyfunction]
 #[pyo3(signature = (model, label, samples_per_fastest_period = 200))]
@@ -103,15 +130,15 @@ pub fn run<'py>(
         .map_err(|e| from_pipeline(e, "exact periodic solution"))?;
     let wall_time_s = started.elapsed().as_secs_f64();
     let summary = RunSummary::periodic(label, &run);
-    let out = PyDict::new(py);
-    out.set_item("summary_json", summary_json(&summary)?)?;
-    out.set_item("times_s", vector(py, run.times_s.clone()))?;
-    out.set_item("mesh_forces_n", matrix(py, &run.mesh_forces_n, run.system.meshes.len())?)?;
-    out.set_item("period_s", run.solution.period_s)?;
-    out.set_item("wall_time_s", wall_time_s)?;
-    put_names(&out, &run.system)?;
-    put_sharing(py, &out, &run.sharing)?;
-    Ok(out)
+    let steady = Steady {
+        system: &run.system,
+        sharing: &run.sharing,
+        times_s: &run.times_s,
+        forces_n: &run.mesh_forces_n,
+        period_s: run.solution.period_s,
+        wall_time_s,
+    };
+    steady_dict(py, &summary, &steady)
 }
 
 /// The periodic steady state of a linear model with time-varying mesh stiffness (monodromy
@@ -123,15 +150,15 @@ fn run_time_varying<'py>(py: Python<'py>, spec: &TrainSpec, label: String) -> Py
         .map_err(|e| from_pipeline(e, "periodic solution with time-varying stiffness"))?;
     let wall_time_s = started.elapsed().as_secs_f64();
     let summary = RunSummary::time_varying(label, &run);
-    let out = PyDict::new(py);
-    out.set_item("summary_json", summary_json(&summary)?)?;
-    out.set_item("times_s", vector(py, run.times_s.clone()))?;
-    out.set_item("mesh_forces_n", matrix(py, &run.mesh_forces_n, run.system.meshes.len())?)?;
-    out.set_item("period_s", run.solution.period_s)?;
-    out.set_item("wall_time_s", wall_time_s)?;
-    put_names(&out, &run.system)?;
-    put_sharing(py, &out, &run.sharing)?;
-    Ok(out)
+    let steady = Steady {
+        system: &run.system,
+        sharing: &run.sharing,
+        times_s: &run.times_s,
+        forces_n: &run.mesh_forces_n,
+        period_s: run.solution.period_s,
+        wall_time_s,
+    };
+    steady_dict(py, &summary, &steady)
 }
 
 /// Stops a time integration when Python has a pending signal (Ctrl-C), checked every

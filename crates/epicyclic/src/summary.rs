@@ -87,32 +87,29 @@ impl<'a> RunSummary<'a> {
 
     /// The summary of an exact periodic run (`epicyclic run`).
     pub fn periodic(model: String, run: &'a PeriodicRun) -> Self {
-        let sharing = &run.sharing;
-        let mut summary = Self::new(
-            model,
-            "exact periodic steady state",
-            &run.train,
-            Ok(sharing),
-            sharing.window_s,
-            run.times_s.len(),
-        );
-        summary.check_validity(&run.system, sharing);
-        summary
+        let method = "exact periodic steady state";
+        Self::steady(model, method, &run.train, &run.system, &run.sharing, run.times_s.len())
     }
 
     /// The summary of a periodic run with time-varying stiffness (`epicyclic run` on a linear
     /// model whose mesh stiffness varies with the mesh cycle).
     pub fn time_varying(model: String, run: &'a TimeVaryingRun) -> Self {
-        let sharing = &run.sharing;
-        let mut summary = Self::new(
-            model,
-            TIME_VARYING_METHOD,
-            &run.train,
-            Ok(sharing),
-            sharing.window_s,
-            run.times_s.len(),
-        );
-        summary.check_validity(&run.system, sharing);
+        let method = TIME_VARYING_METHOD;
+        Self::steady(model, method, &run.train, &run.system, &run.sharing, run.times_s.len())
+    }
+
+    /// The summary of a steady state over one window of `samples` samples, with the validity
+    /// warnings on its results.
+    pub fn steady(
+        model: String,
+        method: &str,
+        train: &'a GearTrain,
+        system: &System,
+        sharing: &'a LoadSharing,
+        samples: usize,
+    ) -> Self {
+        let mut summary = Self::new(model, method, train, Ok(sharing), sharing.window_s, samples);
+        summary.check_validity(system, sharing);
         summary
     }
 
