@@ -4,8 +4,10 @@
 //! factorisations are the right tool. The backend is `faer`; its types stay inside this module so
 //! the public API of the library only shows [`Matrix`] and plain slices.
 
+mod inverse;
 mod lowrank;
 mod workspace;
+pub use inverse::DenseInverse;
 pub use lowrank::Woodbury;
 pub use workspace::LuWorkspace;
 

@@ -112,12 +112,21 @@ impl<'a> Evaluator<'a> {
         if let Some(frame) = &self.system.frame {
             frame.add_force(&self.system.bodies, q, v, out);
         }
+        self.evaluate_meshes(q, v);
+        for (mesh, f) in self.system.meshes.iter().zip(&self.forces) {
+            mesh.g.axpy(f.force_n, out);
+        }
+    }
+
+    /// Evaluates every mesh law at (q, q̇) and the current time: force, ∂F/∂δ, ∂F/∂δ̇ and affine
+    /// piece into [`Evaluator::forces`] and [`Evaluator::affine_segments`], as
+    /// [`Evaluator::internal_force`] does, without assembling the generalised force vector.
+    pub fn evaluate_meshes(&mut self, q: &[f64], v: &[f64]) {
         for m in 0..self.system.meshes.len() {
             let mesh = &self.system.meshes[m];
             let (e, de, kf) = self.at_time[m];
             let (d, dd) = (mesh.g.dot(q) + e, mesh.g.dot(v) + de);
             let f = mesh.law.force(d, dd, mesh.stiffness_n_per_m, mesh.damping_ns_per_m, kf);
-            mesh.g.axpy(f.force_n, out);
             self.forces[m] = f;
             self.segments[m] = segment(&mesh.law, d, &f);
         }

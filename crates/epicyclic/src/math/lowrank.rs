@@ -11,9 +11,9 @@
 //!
 //! The capacitance system is a few meshes wide (6 for three stars, 12 contact flanks), where the
 //! call overhead of a general LU dominates, so it is factorised by the short Gaussian elimination
-//! with partial pivoting below (LAPACK's getrf order); J₀ itself goes through [`LuWorkspace`].
+//! with partial pivoting below (LAPACK's getrf order); J₀ itself goes through [`DenseInverse`].
 
-use super::LuWorkspace;
+use super::DenseInverse;
 
 /// Buffers of the Woodbury solve for n coordinates and at most `rank` columns.
 pub struct Woodbury {
@@ -55,14 +55,9 @@ impl Woodbury {
     }
 
     /// z_j = J₀⁻¹ g_j with `lu` holding J₀; `g` lists (index, value) pairs.
-    pub fn set_column(&mut self, lu: &mut LuWorkspace, j: usize, g: &[(usize, f64)]) {
+    pub fn set_column(&mut self, lu: &DenseInverse, j: usize, g: &[(usize, f64)]) {
         let n = self.n;
-        let z = &mut self.z[j * n..(j + 1) * n];
-        z.iter_mut().for_each(|x| *x = 0.0);
-        for &(i, v) in g {
-            z[i] += v;
-        }
-        lu.solve_in_place(z);
+        lu.solve_sparse(g, &mut self.z[j * n..(j + 1) * n]);
     }
 
     /// S_ij = g_iᵀ z_j for every column j with `active(j)`, zero for the others (whose weight
@@ -84,7 +79,7 @@ impl Woodbury {
     /// number exceeds `max_condition`.
     pub fn solve<C: AsRef<[(usize, f64)]>>(
         &mut self,
-        lu: &mut LuWorkspace,
+        lu: &mut DenseInverse,
         columns: &[C],
         w: &[f64],
         max_condition: f64,
@@ -210,7 +205,7 @@ fn norm1(m: usize, a: impl Fn(usize, usize) -> f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::Matrix;
+    use crate::math::{LuWorkspace, Matrix};
 
     fn lcg(seed: &mut u64) -> f64 {
         *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -252,11 +247,11 @@ mod tests {
         let mut lu = LuWorkspace::new(n);
         assert!(lu.factor(&a));
         lu.solve_in_place(&mut direct);
-        let mut lu0 = LuWorkspace::new(n);
+        let mut lu0 = DenseInverse::new(n);
         assert!(lu0.factor(&a0));
         let mut wb = Woodbury::new(n, m);
         for (j, g) in cols.iter().enumerate() {
-            wb.set_column(&mut lu0, j, g);
+            wb.set_column(&lu0, j, g);
         }
         wb.set_products(&cols, |_| true);
         let mut x = b.clone();
@@ -280,10 +275,10 @@ mod tests {
         // D = diag(1, 1, 0) plus g gᵀ with g = e₂
         a0.set(2, 2, 1.0);
         let cols = vec![vec![(2_usize, 1.0)]];
-        let mut lu0 = LuWorkspace::new(n);
+        let mut lu0 = DenseInverse::new(n);
         assert!(lu0.factor(&a0));
         let mut wb = Woodbury::new(n, 1);
-        wb.set_column(&mut lu0, 0, &cols[0]);
+        wb.set_column(&lu0, 0, &cols[0]);
         wb.set_products(&cols, |_| true);
         let mut x = vec![1.0, 2.0, 3.0];
         assert!(wb.solve(&mut lu0, &cols, &[-1.0], 1e8, &mut x).is_none());

@@ -4,18 +4,22 @@
 //! ṽ = vₙ + Δt (1 − γ) aₙ; corrector q = q̃ + β Δt² a, v = ṽ + γ Δt a. Balance:
 //! M a + (1 + α) f(q, v, tₙ₊₁) − α f(qₙ, vₙ, tₙ) = (1 + α) F0(tₙ₊₁) − α F0(tₙ), solved by Newton on a
 //! with the Jacobian J = M + (1 + α)(γ Δt C_T + β Δt² K_T). A linear constant-stiffness system
-//! has a constant J: it is factorised once and each step is one solve. Nonlinear laws iterate
-//! until β Δt² ‖Δa‖∞ < 10⁻¹² m. Their J = J₀ + G ΔW Gᵀ differs from a matrix J₀ factorised once
-//! per step size (structure plus reference mesh weights) by one rank-one term per mesh, so each
-//! iteration is solved by the Woodbury identity ([`Woodbury`]): one back-substitution and a
-//! meshes × meshes system, exact to round-off. J is refactorised only when that small system is
+//! has a constant J: it is inverted once ([`DenseInverse`]) and each step is one product with
+//! J⁻¹. Nonlinear laws iterate until β Δt² ‖Δa‖∞ < 10⁻¹² m. Their J = J₀ + G ΔW Gᵀ differs from a
+//! matrix J₀ inverted once per step size (structure plus reference mesh weights) by one rank-one
+//! term per mesh, so each iteration is solved by the Woodbury identity ([`Woodbury`]): one
+//! product with J₀⁻¹ and a meshes × meshes system, exact to round-off. J is refactorised only when that small system is
 //! ill-conditioned, or at every iteration on request ([`TangentUpdate::Refactorise`]). Models
 //! whose columns g move with the state (tooth contact: the line of action turns) recompute
 //! Z = J₀⁻¹ g for their active columns at each iteration. Piecewise-affine laws (contact loss,
 //! backlash) stop as soon as a correction leaves every mesh on the affine piece whose tangent it
-//! used: the force is then exactly that affine law and the correction exact, so the step costs
-//! two evaluations and one solve ([`TangentUpdate::Refactorise`] keeps the full iteration to the
-//! 10⁻¹² m tolerance, as the reference path). α = 0 is Newmark's average acceleration,
+//! used: the force is then exactly that affine law and the correction exact. After an exact
+//! correction (also the one iteration of an affine force) the model evaluates only its mesh laws
+//! at the final state — the outputs and the pieces — and the internal force there follows from
+//! the balance equation, (1+α)(f₁ − F0₁) = α (fₙ − F0ₙ) − M a₁: a step costs one internal-force
+//! evaluation and one solve ([`TangentUpdate::Refactorise`] keeps main's path: LU solves, the
+//! full iteration to the 10⁻¹² m tolerance and a second evaluation at the end of every step, as
+//! the reference). α = 0 is Newmark's average acceleration,
 //! which conserves energy for linear undamped systems; α < 0 damps unresolved stiff modes.
 //!
 //! The integrator is generic over a [`SecondOrder`] model, so the lumped model and the
@@ -25,7 +29,7 @@
 
 use super::integrate::{IntegrationError, RunStats, Stepper, TangentUpdate};
 use super::model::SecondOrder;
-use crate::math::{LuWorkspace, Matrix, Woodbury};
+use crate::math::{DenseInverse, LuWorkspace, Matrix, Woodbury};
 
 const NEWTON_TOL_M: f64 = 1e-12;
 const NEWTON_MAX: u32 = 40;
@@ -44,7 +48,7 @@ struct Level {
     base: Matrix,
     /// Reference weights folded into J₀.
     w_ref: Vec<f64>,
-    lu0: LuWorkspace,
+    lu0: DenseInverse,
     woodbury: Woodbury,
 }
 
@@ -80,8 +84,10 @@ pub(crate) struct Hht<M: SecondOrder> {
     segments: Vec<u8>,
     /// The dense Newton matrix (refactorising path and fallback).
     jac: Matrix,
-    /// LU of the constant J (linear model) or of `jac`.
+    /// LU of the constant J (linear model, reference path) or of `jac`.
     lu: LuWorkspace,
+    /// The constant J of a linear model packed for its one solve per step (low-rank path).
+    lu_linear: Option<DenseInverse>,
     q_tilde: Vec<f64>,
     v_tilde: Vec<f64>,
     f1: Vec<f64>,
@@ -109,6 +115,7 @@ impl<M: SecondOrder> Hht<M> {
         let mut lu = LuWorkspace::new(n);
         let mut jac = Matrix::zeros(n, n);
         let mut levels = Vec::new();
+        let mut lu_linear = None;
         if let Some((k, c)) = ev.linear_matrices() {
             // the meshes go in once: J = M + (1+α)(γΔt C + βΔt² K)
             iteration_base(
@@ -119,7 +126,15 @@ impl<M: SecondOrder> Hht<M> {
                 &mut jac,
             );
             stats.factorizations += 1;
-            if !lu.factor(&jac) {
+            let factored = if tangent == TangentUpdate::LowRank {
+                let mut packed = DenseInverse::new(n);
+                let ok = packed.factor(&jac);
+                lu_linear = Some(packed);
+                ok
+            } else {
+                lu.factor(&jac)
+            };
+            if !factored {
                 return Err(IntegrationError::Singular { what: "HHT iteration".into(), t_s: t_start });
             }
         } else {
@@ -129,7 +144,7 @@ impl<M: SecondOrder> Hht<M> {
                     ready: false,
                     base: Matrix::zeros(n, n),
                     w_ref: vec![0.0; m],
-                    lu0: LuWorkspace::new(n),
+                    lu0: DenseInverse::new(n),
                     woodbury: Woodbury::new(n, m),
                 })
                 .collect();
@@ -171,6 +186,7 @@ impl<M: SecondOrder> Hht<M> {
             segments,
             jac,
             lu,
+            lu_linear,
             q_tilde: vec![0.0; n],
             v_tilde: vec![0.0; n],
             f1: vec![0.0; n],
@@ -212,7 +228,7 @@ impl<M: SecondOrder> Hht<M> {
         if fixed {
             let lr = self.ev.state_tangent(kc, cc);
             for (j, g) in lr.columns.iter().enumerate() {
-                level.woodbury.set_column(&mut level.lu0, j, &g.entries);
+                level.woodbury.set_column(&level.lu0, j, &g.entries);
             }
             level.woodbury.set_products(lr.columns, |_| true);
         }
@@ -236,7 +252,7 @@ impl<M: SecondOrder> Hht<M> {
             if !fixed {
                 for (j, g) in lr.columns.iter().enumerate() {
                     if self.dw[j] != 0.0 {
-                        wb.set_column(&mut level.lu0, j, &g.entries);
+                        wb.set_column(&level.lu0, j, &g.entries);
                     }
                 }
                 let dw = &self.dw;
@@ -270,27 +286,21 @@ impl<M: SecondOrder> Hht<M> {
         self.ev.set_time(t1);
         self.ev.loads(&mut self.load1);
         let mut a1 = std::mem::take(&mut self.a);
+        let low_rank = self.tangent == TangentUpdate::LowRank;
         let mut iterations = 0;
-        let mut final_evaluated = false;
+        // the last correction was exact: f₁ follows from the balance equation
+        let mut exact = false;
         let outcome = loop {
             self.residual(&a1, h, stats);
             iterations += 1;
             stats.newton_iterations += 1;
-            // a piecewise-affine force whose pieces did not change under the last correction is
-            // exactly the affine force that correction solved for: converged, and f1 is final
-            let shortcut = self.tangent == TangentUpdate::LowRank;
-            if shortcut
-                && iterations > 1
-                && self.ev.affine_segments().is_some_and(|s| s == &self.segments[..])
-            {
-                final_evaluated = true;
-                break Ok(());
-            }
             if let Some(s) = self.ev.affine_segments() {
                 self.segments.copy_from_slice(s);
             }
             self.r.iter_mut().for_each(|x| *x = -*x);
-            if self.linear {
+            if let (true, Some(lu)) = (low_rank, self.lu_linear.as_mut()) {
+                lu.solve_in_place(&mut self.r);
+            } else if self.linear {
                 self.lu.solve_in_place(&mut self.r);
             } else if let Err(e) = self.solve_newton(k, t1, stats) {
                 break Err(e);
@@ -299,6 +309,14 @@ impl<M: SecondOrder> Hht<M> {
                 *ai += di;
             }
             let correction = self.ev.correction_m(&self.r) * beta * h * h;
+            if low_rank && (self.linear || self.affine) {
+                exact = true;
+                break Ok(());
+            }
+            if low_rank && self.pieces_kept(&a1, h, stats) {
+                exact = true;
+                break Ok(());
+            }
             if self.linear || self.affine || correction < NEWTON_TOL_M {
                 break Ok(());
             }
@@ -311,8 +329,10 @@ impl<M: SecondOrder> Hht<M> {
             }
         };
         if outcome.is_ok() {
-            // final state and its internal force
-            if !final_evaluated {
+            if exact {
+                self.balanced_end(&a1, h);
+            } else {
+                // final state and its internal force
                 self.residual(&a1, h, stats);
             }
             std::mem::swap(&mut self.f_n, &mut self.f1);
@@ -322,13 +342,49 @@ impl<M: SecondOrder> Hht<M> {
         outcome
     }
 
-    /// r = M a + (1+α) f(q(a), v(a), t₁) − α fₙ − (1+α) F0(t₁) + α F0ₙ, with q, v from the corrector.
-    fn residual(&mut self, a1: &[f64], h: f64, stats: &mut RunStats) {
+    /// For a piecewise-affine force (contact loss, backlash): evaluates the mesh laws at the state
+    /// of acceleration a₁ and tells whether every mesh stayed on the affine piece whose tangent
+    /// the last correction used. The force is then exactly that affine law, so the correction was
+    /// exact and Newton has converged. The check counts as a Newton iteration (the evaluation of
+    /// the next residual, as on the reference path) but not as an internal-force evaluation.
+    fn pieces_kept(&mut self, a1: &[f64], h: f64, stats: &mut RunStats) -> bool {
+        if self.ev.affine_segments().is_none() {
+            return false;
+        }
+        self.corrector(a1, h);
+        self.ev.evaluate_outputs(&self.q, &self.v, &mut self.f1);
+        stats.newton_iterations += 1;
+        self.ev.affine_segments().is_some_and(|s| s == &self.segments[..])
+    }
+
+    /// The end of a step whose last correction was exact: the model evaluates its outputs at the
+    /// final state (if [`Hht::pieces_kept`] has not), and the internal force follows from the
+    /// balance equation, which the exact correction satisfies to round-off:
+    /// (1+α)(f₁ − F0₁) = α (fₙ − F0ₙ) − M a₁. That saves the second internal-force evaluation.
+    fn balanced_end(&mut self, a1: &[f64], h: f64) {
+        if self.linear || self.affine {
+            self.corrector(a1, h);
+            self.ev.evaluate_outputs(&self.q, &self.v, &mut self.f1);
+        }
+        let al = self.alpha;
+        let mass = self.ev.mass();
+        for i in 0..a1.len() {
+            self.f1[i] = self.load1[i] + (al * (self.f_n[i] - self.load_n[i]) - mass[i] * a1[i]) / (1.0 + al);
+        }
+    }
+
+    /// q = q̃ + β h² a, q̇ = ṽ + γ h a: the corrector at acceleration a₁.
+    fn corrector(&mut self, a1: &[f64], h: f64) {
         let (b2, g1) = (self.beta * h * h, self.gamma * h);
         for (i, &ai) in a1.iter().enumerate() {
             self.q[i] = self.q_tilde[i] + b2 * ai;
             self.v[i] = self.v_tilde[i] + g1 * ai;
         }
+    }
+
+    /// r = M a + (1+α) f(q(a), v(a), t₁) − α fₙ − (1+α) F0(t₁) + α F0ₙ, with q, v from the corrector.
+    fn residual(&mut self, a1: &[f64], h: f64, stats: &mut RunStats) {
+        self.corrector(a1, h);
         self.ev.internal_force(&self.q, &self.v, &mut self.f1);
         stats.rhs_evaluations += 1;
         let al = self.alpha;

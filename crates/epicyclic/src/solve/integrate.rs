@@ -97,7 +97,9 @@ pub enum TangentUpdate {
     /// Factorise the matrix with reference mesh stiffnesses once per step size and solve each
     /// iteration by the Woodbury identity (exact to round-off); refactorise only when the small
     /// meshes × meshes system is ill-conditioned; piecewise-affine laws stop as soon as a
-    /// correction keeps every mesh on its affine piece (the correction is then exact).
+    /// correction keeps every mesh on its affine piece (the correction is then exact), and after
+    /// an exact correction the internal force at the end of the step follows from the balance
+    /// equation instead of a second evaluation. Linear models solve with J⁻¹ formed once.
     #[default]
     LowRank,
     /// The reference path (main @05be893): refactorise the full matrix at every Newton iteration

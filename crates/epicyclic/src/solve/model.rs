@@ -63,6 +63,13 @@ pub(crate) trait SecondOrder {
         let _ = (a, b);
         out.iter_mut().for_each(|w| *w = 0.0);
     }
+    /// Evaluates at (q, q̇) what the samples and the affine-piece check read — the output forces
+    /// and [`SecondOrder::affine_segments`] — without necessarily the internal force; `scratch`
+    /// (n entries) may be overwritten. HHT-α calls it at the end of a step whose internal force
+    /// follows from the balance equation. By default the full internal force.
+    fn evaluate_outputs(&mut self, q: &[f64], v: &[f64], scratch: &mut [f64]) {
+        self.internal_force(q, v, scratch);
+    }
     /// The per-mesh output forces [N] of the last internal-force call, written into `out` (what
     /// the samples carry as `mesh_forces_n`).
     fn output_forces(&self, out: &mut [f64]);
@@ -127,6 +134,10 @@ impl SecondOrder for Evaluator<'_> {
         for (w, m) in out.iter_mut().zip(&self.system().meshes) {
             *w = a * m.stiffness_n_per_m + b * m.damping_ns_per_m;
         }
+    }
+    /// The mesh laws only: the structural forces are not needed for the samples.
+    fn evaluate_outputs(&mut self, q: &[f64], v: &[f64], _scratch: &mut [f64]) {
+        self.evaluate_meshes(q, v);
     }
     fn output_forces(&self, out: &mut [f64]) {
         for (o, f) in out.iter_mut().zip(&self.forces) {
