@@ -9,8 +9,9 @@
 //! - "before" is the path of main @05be893 as it can still be called: every Newton iteration
 //!   refactorises J and Newton iterates to 1e-12 m ([`TangentUpdate::Refactorise`]), and an
 //!   observer evaluates the internal force again at every sample (what the output loop did).
-//!   "after" is the default: Woodbury updates of J₀, the piecewise-affine stop and the stepper's
-//!   own mesh forces in the samples.
+//!   "after" is the default: J⁻¹ (linear) or J₀⁻¹ with Woodbury updates formed once per step
+//!   size, the piecewise-affine stop, the step-end force from the balance equation and the
+//!   stepper's own mesh forces in the samples.
 //! - A nonlinear speed study: input speed 100…3000 r/min (8 points), Backlash + ContactLine, on
 //!   both cores, each point from the frozen statics through a settling time of 0.05 s, then two
 //!   common periods; Δt = T_mesh,2 / 32 (32 steps per stage-2 mesh period, capped at 1e-4 s). The
