@@ -9,6 +9,7 @@
 
 mod errors;
 mod model;
+mod monte_carlo;
 mod results;
 mod sweep;
 mod value;
@@ -31,5 +32,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(results::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(results::modes, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(monte_carlo::monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(monte_carlo::mc_summary, m)?)?;
+    m.add_function(wrap_pyfunction!(monte_carlo::tolerances_canonical, m)?)?;
+    m.add_function(wrap_pyfunction!(monte_carlo::grid_points, m)?)?;
     Ok(())
 }

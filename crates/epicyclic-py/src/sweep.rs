@@ -29,7 +29,12 @@ fn axis(path: &str, values: &Bound<'_, PyAny>) -> PyResult<Axis> {
 
 /// The study of `grid` ({path: values}, first key slowest) around `model`. Checking every axis
 /// value against the model (one override each) is real work for long axes: done without the GIL.
-fn build(py: Python<'_>, model: &str, grid: &Bound<'_, PyDict>, method: Option<&str>) -> PyResult<Sweep> {
+pub(crate) fn build(
+    py: Python<'_>,
+    model: &str,
+    grid: &Bound<'_, PyDict>,
+    method: Option<&str>,
+) -> PyResult<Sweep> {
     let axes = grid
         .iter()
         .map(|(path, values)| axis(&path.cast::<PyString>()?.to_cow()?, &values))

@@ -7,12 +7,17 @@ import time
 
 import pytest
 
+from conftest import ROOT
+
 CALLS = {
     # 100 000 exact points: a minute or more of work
     "sweep": 'epicyclic.sweep("paper", {"stage1.drive_pressure_angle_deg": "20:34:50", '
     '"errors.ring.eccentricity_um": "0:40:50", "errors.sun.eccentricity_um": "0:40:40"}, threads=1)',
     # HHT-α over 20 s at Δt = 1e-5 s: two million steps
     "simulate": 'epicyclic.simulate("paper", method="hht", dt_s=1e-5, t_end_s=20.0)',
+    # 10⁷ tolerance samples on one thread: tens of seconds
+    "monte_carlo": f'epicyclic.monte_carlo("paper", {str(ROOT / "examples" / "tolerances-class5.toml")!r}, '
+    "samples=10_000_000, threads=1, records=False)",
 }
 
 

@@ -10,6 +10,7 @@ numbers bit for bit)::
     result.mesh_forces_n            # (samples, meshes) [N]
     epicyclic.modes(model).frequencies_hz[0]
     epicyclic.sweep(model, {"stage1.drive_pressure_angle_deg": "20:34:8"})   # DataFrame
+    epicyclic.monte_carlo(model, "examples/tolerances-class5.toml", samples=10_000).stages
 
 Errors: :class:`ModelError` (a ``ValueError`` with ``.field``) for bad input,
 :class:`SolveError` (a ``RuntimeError``) for a failed solve.
@@ -19,6 +20,7 @@ from . import _native
 from ._api import modes, run, simulate, sweep
 from ._errors import EpicyclicError, ModelError, SolveError
 from ._model import Model, presets
+from ._monte_carlo import MonteCarloResult, monte_carlo
 from ._results import LoadSharing, ModesResult, RunResult, SimulationResult
 
 __version__ = _native.__version__
@@ -30,6 +32,8 @@ __all__ = [
     "simulate",
     "modes",
     "sweep",
+    "monte_carlo",
+    "MonteCarloResult",
     "RunResult",
     "SimulationResult",
     "ModesResult",

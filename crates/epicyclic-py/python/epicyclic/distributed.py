@@ -28,7 +28,7 @@ from typing import Any, Dict, List, Mapping, Optional, Union
 from ._errors import ModelError
 from ._model import Model, as_model
 
-__all__ = ["sweep", "chunk_paths", "load"]
+__all__ = ["sweep", "monte_carlo_grid", "aggregate", "chunk_paths", "load", "point_records"]
 
 DEFINITION = "study.json"
 PARTITION = "point=all"
@@ -160,9 +160,10 @@ def _claim(root: Path, definition: Dict[str, Any]) -> None:
     _write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
 
 
-def chunk_paths(out: Union[str, "os.PathLike[str]"]) -> List[Path]:
-    """The finished chunk files of the study in ``out``, in chunk order."""
-    return sorted((Path(out) / PARTITION).glob("chunk=*.parquet"))
+def chunk_paths(out: Union[str, "os.PathLike[str]"], point: Union[int, str] = "all") -> List[Path]:
+    """The finished chunk files of the study in ``out`` (of grid point ``point`` for a Monte
+    Carlo grid; ``"all"`` for a sweep), in chunk order."""
+    return sorted((Path(out) / f"point={point}").glob("chunk=*.parquet"))
 
 
 def load(out: Union[str, "os.PathLike[str]"], use_dask: bool = False):
@@ -176,3 +177,205 @@ def load(out: Union[str, "os.PathLike[str]"], use_dask: bool = False):
     import pandas as pd
 
     return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True).sort_values("index", ignore_index=True)
+
+
+# -- Monte Carlo grids (MONTECARLO.md §6) ------------------------------------------------------
+
+
+def mc_chunk(
+    model_toml: str, tolerances_json: str, samples: int, seed: int, start: int, stop: int, path: str, threads: Optional[int] = None
+) -> str:
+    """One task: the records of samples ``start ≤ index < stop`` of one grid point's Monte Carlo
+    study into the Parquet file ``path`` (skipped when it exists). Pure: the file depends only on
+    the arguments (a sample is a function of the study, the seed and its index)."""
+    target = Path(path)
+    if target.exists():
+        return path
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from ._monte_carlo import monte_carlo
+
+    result = monte_carlo(
+        Model(model_toml), json.loads(tolerances_json), samples=samples, seed=seed, indices=(start, stop), threads=threads, as_frame=False
+    )
+    arrow = pa.table(result.records)
+    _write_atomic(target, lambda tmp: pq.write_table(arrow, tmp, compression="zstd"))
+    return path
+
+
+def _mc_definition(model: Model, tolerances: str, grid: Dict[str, Any], samples: int, seed: int, chunk: int, points) -> Dict[str, Any]:
+    return {
+        "kind": "monte_carlo_grid",
+        "model": model.to_toml(),
+        "tolerances": json.loads(tolerances),
+        "grid": grid,
+        "samples": samples,
+        "seed": seed,
+        "chunk": chunk,
+        "points": [dict(overrides) for overrides, _ in points],
+        "layout": "point=P/chunk=C.parquet",
+    }
+
+
+def monte_carlo_grid(
+    model: Union[Model, str, None],
+    tolerances: Any,
+    grid: Mapping[str, Any],
+    samples: int,
+    seed: int,
+    client: Any = None,
+    out: Union[str, "os.PathLike[str]"] = "study",
+    chunk: int = 32_768,
+    threads: Optional[int] = None,
+) -> List[str]:
+    """A grid of tolerance Monte Carlo studies (MONTECARLO.md §6): at every point of ``grid``
+    (``{path: values}`` over model fields, as :func:`epicyclic.sweep`) the study of
+    :func:`epicyclic.monte_carlo` with ``tolerances`` (path, TOML text or dict), ``samples``
+    samples and ``seed``. Returns the chunk paths, point by point in chunk order.
+
+    Each task is one (point ``P``, chunk ``C``): samples ``C·chunk ≤ index < (C+1)·chunk`` of
+    point ``P``, written to ``out/point=P/chunk=C.parquet`` (one row per sample, the columns of
+    :attr:`MonteCarloResult.records`) through a temporary file and a rename. Every point uses the
+    same seed (common random numbers: neighbouring designs see the same random gearboxes). The
+    records are bitwise those of ``epicyclic.monte_carlo`` at the point, whatever the chunking,
+    the workers and the threads, so the files are byte-identical with ``client=None`` and on any
+    cluster. Existing files are skipped: call again with the same arguments to resume.
+    :func:`aggregate` turns the files into one table of per-point summaries."""
+    if chunk < 1:
+        raise ModelError(f"chunk = {chunk}: expected at least 1 sample per chunk", "chunk")
+    if samples < 1:
+        raise ModelError(f"samples = {samples}: expected at least 1", "samples")
+    from . import _native
+    from ._monte_carlo import canonical_tolerances
+
+    m = as_model(model)
+    tol = canonical_tolerances(tolerances)
+    plain = _grid(grid)
+    points = _native.grid_points(m.to_toml(), plain)
+    # the study at the first point is built (and checked) before any work is shipped
+    _native.monte_carlo(points[0][1], tol, tolerances_json=True, samples=samples, seed=seed, indices=(0, 0))
+    root = Path(out)
+    _claim(root, _mc_definition(m, tol, plain, samples, seed, chunk, points))
+    tasks = [
+        (text, tol, samples, seed, c * chunk, min((c + 1) * chunk, samples), str(root / f"point={p}" / _chunk_name(c)), threads)
+        for p, (_, text) in enumerate(points)
+        for c in range(-(-samples // chunk))
+    ]
+    if client is None:
+        return [mc_chunk(*t) for t in tasks]
+    key = _study_key(root)
+    futures = [client.submit(mc_chunk, *t, key=f"epicyclic-mc-{key}-{i}", pure=False) for i, t in enumerate(tasks)]
+    return client.gather(futures)
+
+
+def point_records(out: Union[str, "os.PathLike[str]"], point: int, use_dask: bool = False):
+    """The records of grid point ``point`` of a Monte Carlo grid in ``out`` (rows in sample
+    order), read with pandas or, with ``use_dask``, with ``dask.dataframe.read_parquet``."""
+    files = [str(p) for p in chunk_paths(out, point)]
+    if use_dask:
+        import dask.dataframe as dd
+
+        frame = dd.read_parquet(files).compute()
+    else:
+        import pandas as pd
+
+        frame = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+    return frame.sort_values("sample", ignore_index=True)
+
+
+def _typed(text: str) -> Any:
+    """An axis value text as a number when it is one (``"26.0"`` → 26.0), else the text."""
+    try:
+        value = json.loads(text)
+    except ValueError:
+        return text
+    return value if isinstance(value, (int, float)) and not isinstance(value, bool) else text
+
+
+def _summary_row(study: Dict[str, Any], point: int, model_toml: str, out: str, use_dask: bool) -> Dict[str, Any]:
+    """One point's row: its axis values and the summary of all its records (the library's
+    `summarise`, the same call as a one-machine :func:`epicyclic.monte_carlo`)."""
+    from . import _native
+    from ._monte_carlo import records_array
+
+    frame = point_records(out, point, use_dask)
+    names = list(frame.columns)
+    names = [n for n in names if n != "point"]  # dask adds the hive partition as a column
+    text = _native.mc_summary(
+        model_toml,
+        json.dumps(study["tolerances"]),
+        records_array(frame, names),
+        tolerances_json=True,
+        samples=study["samples"],
+        seed=study["seed"],
+    )
+    summary = json.loads(text)
+    row: Dict[str, Any] = {"point": point}
+    row.update({path: _typed(value) for path, value in study["points"][point].items()})
+    row["samples"] = summary["samples"]
+    for stage in summary["stages"]:
+        k = f"stage{stage['stage']}"
+        for key in ("mean", "sem", "std", "std_se", "min", "max", "p50", "p90", "p95", "p99"):
+            row[f"{k}_{key}"] = stage[key]
+        for q in stage["quantiles"]:
+            row[f"{k}_q{q['p']:g}"] = q["value"]
+        row[f"{k}_exceedance"] = stage["exceedance"]["probability"]
+        for kg in stage["k_gamma_eq"]:
+            row[f"{k}_k_gamma_eq{kg['p']:g}"] = kg["value"]
+            row[f"{k}_k_gamma_eq{kg['p']:g}_upper"] = kg["upper_bound"]
+        row[f"{k}_worst_case"] = stage["worst_case"]["numerator_form"]
+    row["contact_loss_fraction"] = summary["contact_loss_fraction"]
+    row["band_fallbacks"] = summary["band_fallbacks"]
+    row["summary"] = text
+    return row
+
+
+SUMMARY = "summary.parquet"
+
+
+def aggregate(out: Union[str, "os.PathLike[str]"], client: Any = None, use_dask: bool = False):
+    """The study in ``out`` as ONE table of per-point summaries, written to
+    ``out/summary.parquet`` and returned as a pandas DataFrame.
+
+    A sweep: its rows (each point's summary), sorted by grid index. A Monte Carlo grid: one row
+    per point with its axis values, ``samples``, per stage ``stageK_mean``, ``_sem``, ``_std``,
+    ``_std_se``, ``_min``, ``_max``, ``_p50``, ``_p90``, ``_p95``, ``_p99``, ``_qP`` (each requested
+    quantile), ``_exceedance``, ``_k_gamma_eqP`` (and ``_upper``), ``_worst_case``, then
+    ``contact_loss_fraction``, ``band_fallbacks`` and ``summary`` (the point's whole summary as
+    JSON, as :attr:`MonteCarloResult.summary`). The quantiles are exact order statistics of all
+    the point's samples (MONTECARLO.md §5.2): the summary equals a one-machine
+    :func:`epicyclic.monte_carlo` of the point bit for bit. Records are read with pandas, or with
+    ``dask.dataframe.read_parquet`` (``use_dask``); with a ``client`` the per-point summaries
+    are tasks on the cluster. Raises :class:`ModelError` when chunks are missing (run the study
+    again to complete it)."""
+    import pandas as pd
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    root = Path(out)
+    study = json.loads((root / DEFINITION).read_text(encoding="utf-8"))
+    if study["kind"] == "sweep":
+        expected = {"all": -(-study["points"] // study["chunk"])}
+    else:
+        expected = {p: -(-study["samples"] // study["chunk"]) for p in range(len(study["points"]))}
+    missing = sum(n - len(chunk_paths(root, p)) for p, n in expected.items())
+    if missing:
+        raise ModelError(f"{root}: {missing} chunk file(s) missing; run the study again to complete it", "out")
+    if study["kind"] == "sweep":
+        table = load(root, use_dask=use_dask)
+        if use_dask:
+            table = table.compute().drop(columns=["point"]).sort_values("index", ignore_index=True)
+    else:
+        from . import _native
+
+        points = _native.grid_points(study["model"], study["grid"])
+        args = [(study, p, text, str(root), use_dask) for p, (_, text) in enumerate(points)]
+        if client is None:
+            rows = [_summary_row(*a) for a in args]
+        else:
+            rows = client.gather([client.submit(_summary_row, *a, pure=False) for a in args])
+        table = pd.DataFrame(rows)
+    arrow = pa.Table.from_pandas(table, preserve_index=False)
+    _write_atomic(root / SUMMARY, lambda tmp: pq.write_table(arrow, tmp, compression="zstd"))
+    return table
