@@ -17,7 +17,7 @@ import epicyclic
 from epicyclic import ModelError, distributed
 
 pytest.importorskip("pyarrow")
-pytest.importorskip("pandas")
+pd = pytest.importorskip("pandas")
 
 # 4 × 5 = 20 points: chunks of 6 give 4 files (the last one short)
 SMALL = {"stage1.drive_pressure_angle_deg": "20:32:4", "errors.ring.eccentricity_um": [0, 5, 10, 15, 20]}
@@ -25,8 +25,16 @@ SMALL = {"stage1.drive_pressure_angle_deg": "20:32:4", "errors.ring.eccentricity
 LARGE = {"stage1.drive_pressure_angle_deg": "20:34:60", "errors.ring.eccentricity_um": "0:40:40"}
 
 
+TOLERANCES = Path(__file__).resolve().parents[3] / "examples" / "tolerances-fixed-6um.toml"
+# Monte Carlo grids: 2 × 2 points of 3000 samples in chunks of 1000 (12 files, ~0.2 s of work) …
+MC_SMALL = {"errors.ring.eccentricity_um": [0, 20], "stage1.drive_pressure_angle_deg": [20.0, 30.0]}
+# … and 4 points × 24 000 samples in chunks of 4096 (24 tasks of ~50 ms): to kill a worker mid-study
+MC_LARGE = {"errors.ring.eccentricity_um": [0, 10, 20, 30]}
+
+
 def _files(out: Path):
-    return {p.name: p.read_bytes() for p in distributed.chunk_paths(out)}
+    """Every chunk file of a study, by its path below ``out``."""
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("chunk=*.parquet"))}
 
 
 def test_local_study_equals_the_one_call_sweep_and_resumes(tmp_path):
@@ -53,6 +61,47 @@ def test_local_study_equals_the_one_call_sweep_and_resumes(tmp_path):
     assert list(lazy["status"]) == list(whole["status"]) and set(lazy["point"].astype(str)) == {"all"}
 
 
+def test_monte_carlo_grid_equals_one_machine_runs_and_resumes(tmp_path):
+    paths = distributed.monte_carlo_grid("paper", TOLERANCES, MC_SMALL, samples=3000, seed=2026, out=tmp_path, chunk=1000)
+    assert len(paths) == 12 and paths[4].endswith("point=1/chunk=00001.parquet")
+    table = distributed.aggregate(tmp_path)
+    assert table.equals(pd.read_parquet(tmp_path / "summary.parquet"))  # ONE table file
+    assert distributed.aggregate(tmp_path, use_dask=True).equals(table)  # read_parquet route
+    base = epicyclic.Model.preset("paper")
+    for p, (ecc, angle) in enumerate([(0, 20.0), (0, 30.0), (20, 20.0), (20, 30.0)]):
+        model = base.copy().set("errors.ring.eccentricity_um", ecc).set("stage1.drive_pressure_angle_deg", angle)
+        one = epicyclic.monte_carlo(model, TOLERANCES, samples=3000, seed=2026)
+        # exact order statistics and compensated sums over all chunks: the one-machine summary
+        assert json.loads(table["summary"][p]) == one.summary, p
+        assert table["stage1_p95"][p] == one.stages[0]["p95"] and table["stage2_q0.99"][p] == one.stages[1]["p99"]
+        assert table["errors.ring.eccentricity_um"][p] == ecc and table["stage1.drive_pressure_angle_deg"][p] == angle
+        assert distributed.point_records(tmp_path, p).equals(one.records), p
+    # resume: a lost chunk is computed again (same bytes), the others are not touched
+    before = {p: os.stat(p).st_mtime_ns for p in paths}
+    first = Path(paths[7]).read_bytes()
+    os.unlink(paths[7])
+    with pytest.raises(ModelError) as info:
+        distributed.aggregate(tmp_path)
+    assert info.value.field == "out" and "1 chunk file(s) missing" in str(info.value)
+    again = distributed.monte_carlo_grid("paper", TOLERANCES, MC_SMALL, samples=3000, seed=2026, out=tmp_path, chunk=1000)
+    assert again == paths and Path(paths[7]).read_bytes() == first
+    assert all(os.stat(p).st_mtime_ns == before[p] for p in paths if p != paths[7])
+    with pytest.raises(ModelError) as info:  # another seed is another study
+        distributed.monte_carlo_grid("paper", TOLERANCES, MC_SMALL, samples=3000, seed=7, out=tmp_path, chunk=1000)
+    assert info.value.field == "out"
+    with pytest.raises(ModelError) as info:  # a bad tolerance is refused before any task runs
+        distributed.monte_carlo_grid("paper", {"monte_carlo": {"quantiles": [2.0]}}, MC_SMALL, 10, 1, out=tmp_path / "x")
+    assert info.value.field == "monte_carlo.quantiles[0]" and not (tmp_path / "x").exists()
+
+
+def test_sweep_aggregate_is_the_sweep_table(tmp_path):
+    distributed.sweep("paper", SMALL, out=tmp_path, chunk=6)
+    table = distributed.aggregate(tmp_path)
+    assert table.equals(epicyclic.sweep("paper", SMALL))
+    assert pd.read_parquet(tmp_path / "summary.parquet").equals(table)
+    assert distributed.aggregate(tmp_path, use_dask=True).equals(table)
+
+
 def _bounded(fn, *args, timeout=180, **kwargs):
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
         return pool.submit(fn, *args, **kwargs).result(timeout=timeout)
@@ -65,11 +114,41 @@ def test_local_cluster_gives_identical_files(tmp_path):
     with dd.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
         with dd.Client(cluster, timeout=60) as client:
             _bounded(distributed.sweep, "paper", SMALL, client=client, out=tmp_path / "cluster", chunk=6, threads=1)
+            mc = {"samples": 3000, "seed": 2026, "chunk": 1000}
+            _bounded(distributed.monte_carlo_grid, "paper", TOLERANCES, MC_SMALL, client=client, out=tmp_path / "mc-cluster", threads=1, **mc)
+            cluster_table = _bounded(distributed.aggregate, tmp_path / "mc-cluster", client=client)
     assert _files(tmp_path / "cluster") == _files(local)
+    distributed.monte_carlo_grid("paper", TOLERANCES, MC_SMALL, out=tmp_path / "mc-local", **mc)
+    assert _files(tmp_path / "mc-cluster") == _files(tmp_path / "mc-local") and len(_files(tmp_path / "mc-local")) == 12
+    assert cluster_table.equals(distributed.aggregate(tmp_path / "mc-local"))
 
 
 def _start(args, log):
     return subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def _kill_mid_study(client, workers, name, study, out, tasks):
+    """Runs ``study()`` (returning the chunk paths) in a thread and SIGKILLs worker ``name`` (no
+    goodbye to the scheduler) while it holds a task, after at least 2 files are written; returns
+    the paths and the number of files written before the kill."""
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        running = pool.submit(study)
+        deadline = time.monotonic() + 60
+        victim = None
+        while victim is None and time.monotonic() < deadline:
+            done = len(list(out.rglob("chunk=*.parquet")))
+            busy = {client.scheduler_info()["workers"][a]["name"]: n for a, n in client.processing().items() if n}
+            if done >= 2 and busy.get(name):
+                victim = workers[name]
+            time.sleep(0.01)
+        assert victim is not None, f"{name} never held a task"
+        finished_before_kill = len(list(out.rglob("chunk=*.parquet")))
+        victim.send_signal(signal.SIGKILL)
+        paths = running.result(timeout=180)
+    assert finished_before_kill < tasks, "the study ended before the kill"
+    assert victim.wait(timeout=10) == -signal.SIGKILL
+    assert len(paths) == tasks
+    return paths
 
 
 def test_real_cluster_survives_a_killed_worker(tmp_path):
@@ -86,34 +165,30 @@ def test_real_cluster_survives_a_killed_worker(tmp_path):
         while not scheduler_file.exists() and time.monotonic() < deadline:
             time.sleep(0.1)
         worker = [dask, "worker", "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny", *common]
-        workers = [_start(worker + ["--name", name], log) for name in ("w0", "w1")]
-        procs += workers
+        workers = {name: _start(worker + ["--name", name], log) for name in ("w0", "w1")}
+        procs += workers.values()
         with Client(scheduler_file=str(scheduler_file), timeout=60) as client:
             client.wait_for_workers(2, timeout=60)
             out = tmp_path / "cluster"
-            with concurrent.futures.ThreadPoolExecutor(1) as pool:
-                study = pool.submit(distributed.sweep, "paper", LARGE, client=client, out=out, chunk=50, threads=1)
-                # kill worker w0 (SIGKILL: no goodbye to the scheduler) while it holds a task
-                deadline = time.monotonic() + 60
-                victim = None
-                while victim is None and time.monotonic() < deadline:
-                    done = len(distributed.chunk_paths(out))
-                    busy = {client.scheduler_info()["workers"][a]["name"]: n for a, n in client.processing().items() if n}
-                    if done >= 2 and busy.get("w0"):
-                        victim = workers[0]
-                    time.sleep(0.01)
-                assert victim is not None, "w0 never held a task"
-                finished_before_kill = len(distributed.chunk_paths(out))
-                victim.send_signal(signal.SIGKILL)
-                paths = study.result(timeout=180)
-        assert finished_before_kill < 48, "the study ended before the kill"
-        assert victim.wait(timeout=10) == -signal.SIGKILL
-        assert len(paths) == 48
+            study = lambda: distributed.sweep("paper", LARGE, client=client, out=out, chunk=50, threads=1)  # noqa: E731
+            _kill_mid_study(client, workers, "w0", study, out, 48)
+            # a fresh worker joins; the Monte Carlo grid loses w1 mid-study
+            workers["w2"] = _start(worker + ["--name", "w2"], log)
+            procs.append(workers["w2"])
+            client.wait_for_workers(2, timeout=60)
+            mc_out = tmp_path / "mc-cluster"
+            mc = {"samples": 24_000, "seed": 2026, "chunk": 4096}
+            study = lambda: distributed.monte_carlo_grid(  # noqa: E731
+                "paper", TOLERANCES, MC_LARGE, client=client, out=mc_out, threads=1, **mc
+            )
+            _kill_mid_study(client, workers, "w1", study, mc_out, 24)
         local = tmp_path / "local"
         distributed.sweep("paper", LARGE, out=local, chunk=50)
         assert _files(out) == _files(local)  # file for file, byte for byte
         definition = json.loads((out / "study.json").read_text())
         assert definition["points"] == 2400 and definition["chunk"] == 50
+        distributed.monte_carlo_grid("paper", TOLERANCES, MC_LARGE, out=tmp_path / "mc-local", **mc)
+        assert _files(mc_out) == _files(tmp_path / "mc-local") and len(_files(mc_out)) == 24
     finally:
         for p in reversed(procs):
             if p.poll() is None:

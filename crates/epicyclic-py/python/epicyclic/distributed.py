@@ -366,6 +366,9 @@ def aggregate(out: Union[str, "os.PathLike[str]"], client: Any = None, use_dask:
         table = load(root, use_dask=use_dask)
         if use_dask:
             table = table.compute().drop(columns=["point"]).sort_values("index", ignore_index=True)
+            # dask reads text as pyarrow strings; pandas' own reader gives its default text dtype
+            text = pd.Series(["text"]).dtype
+            table = table.astype({c: text for c, t in table.dtypes.items() if isinstance(t, pd.StringDtype) and t != text})
     else:
         from . import _native
 
