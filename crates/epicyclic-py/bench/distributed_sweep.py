@@ -90,7 +90,7 @@ def main():
     serial = rows["epicyclic.sweep threads=1"]
     tasks = POINTS // CHUNK
     for workers in (1, 2):
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c:
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None, scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as c:
             with Client(c) as client:
                 study(client)  # warm-up: imports on the workers
                 wall = best(lambda: study(client))

@@ -28,7 +28,7 @@ LARGE = {"stage1.drive_pressure_angle_deg": "20:34:60", "errors.ring.eccentricit
 TOLERANCES = Path(__file__).resolve().parents[3] / "examples" / "tolerances-fixed-6um.toml"
 # Monte Carlo grids: 2 × 2 points of 3000 samples in chunks of 1000 (12 files, ~0.2 s of work) …
 MC_SMALL = {"errors.ring.eccentricity_um": [0, 20], "stage1.drive_pressure_angle_deg": [20.0, 30.0]}
-# … and 4 points × 24 000 samples in chunks of 4096 (24 tasks of ~50 ms): to kill a worker mid-study
+# … and 4 points × 12 288 samples in chunks of 2048 (24 tasks of ~30 ms): to kill a worker mid-study
 MC_LARGE = {"errors.ring.eccentricity_um": [0, 10, 20, 30]}
 
 
@@ -102,6 +102,27 @@ def test_sweep_aggregate_is_the_sweep_table(tmp_path):
     assert distributed.aggregate(tmp_path, use_dask=True).equals(table)
 
 
+def _listening(pids):
+    """The addresses the processes ``pids`` listen on (TCP)."""
+    psutil = pytest.importorskip("psutil")  # a dependency of distributed
+    found = []
+    for pid in pids:
+        connections = psutil.Process(pid).net_connections(kind="inet")
+        found += [c.laddr for c in connections if c.status == psutil.CONN_LISTEN]
+    return found
+
+
+def _loopback_only(pids):
+    addresses = _listening(pids)
+    assert addresses and all(a.ip == "127.0.0.1" for a in addresses), addresses
+
+
+# The scheduler always serves HTTP (health, metrics) even without a dashboard: on port 8787 by
+# default ("Port 8787 is already in use" when another cluster has it) and, for `dask scheduler
+# --no-dashboard`, on 0.0.0.0. An explicit loopback address with port 0 keeps it on 127.0.0.1.
+HTTP_LOOPBACK = "127.0.0.1:0"
+
+
 def _bounded(fn, *args, timeout=180, **kwargs):
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
         return pool.submit(fn, *args, **kwargs).result(timeout=timeout)
@@ -111,8 +132,16 @@ def test_local_cluster_gives_identical_files(tmp_path):
     dd = pytest.importorskip("distributed")
     local = tmp_path / "local"
     distributed.sweep("paper", SMALL, out=local, chunk=6)
-    with dd.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
+    with dd.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        scheduler_kwargs={"dashboard_address": HTTP_LOOPBACK},
+    ) as cluster:
         with dd.Client(cluster, timeout=60) as client:
+            _loopback_only([os.getpid(), *client.run(os.getpid).values()])
             _bounded(distributed.sweep, "paper", SMALL, client=client, out=tmp_path / "cluster", chunk=6, threads=1)
             mc = {"samples": 3000, "seed": 2026, "chunk": 1000}
             _bounded(distributed.monte_carlo_grid, "paper", TOLERANCES, MC_SMALL, client=client, out=tmp_path / "mc-cluster", threads=1, **mc)
@@ -159,16 +188,18 @@ def test_real_cluster_survives_a_killed_worker(tmp_path):
     scheduler_file = tmp_path / "scheduler.json"
     log = open(tmp_path / "cluster.log", "w")
     common = ["--scheduler-file", str(scheduler_file), "--no-dashboard"]
-    procs = [_start([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", *common], log)]
+    scheduler = [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--dashboard-address", HTTP_LOOPBACK]
+    procs = [_start(scheduler + common, log)]
     try:
         deadline = time.monotonic() + 60
         while not scheduler_file.exists() and time.monotonic() < deadline:
             time.sleep(0.1)
-        worker = [dask, "worker", "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny", *common]
+        worker = [dask, "worker", "--host", "127.0.0.1", "--dashboard-address", HTTP_LOOPBACK, "--nthreads", "1", "--no-nanny", *common]
         workers = {name: _start(worker + ["--name", name], log) for name in ("w0", "w1")}
         procs += workers.values()
         with Client(scheduler_file=str(scheduler_file), timeout=60) as client:
             client.wait_for_workers(2, timeout=60)
+            _loopback_only([p.pid for p in procs])
             out = tmp_path / "cluster"
             study = lambda: distributed.sweep("paper", LARGE, client=client, out=out, chunk=50, threads=1)  # noqa: E731
             _kill_mid_study(client, workers, "w0", study, out, 48)
@@ -177,7 +208,7 @@ def test_real_cluster_survives_a_killed_worker(tmp_path):
             procs.append(workers["w2"])
             client.wait_for_workers(2, timeout=60)
             mc_out = tmp_path / "mc-cluster"
-            mc = {"samples": 24_000, "seed": 2026, "chunk": 4096}
+            mc = {"samples": 12_288, "seed": 2026, "chunk": 2048}
             study = lambda: distributed.monte_carlo_grid(  # noqa: E731
                 "paper", TOLERANCES, MC_LARGE, client=client, out=mc_out, threads=1, **mc
             )
