@@ -27,9 +27,10 @@ LARGE = {"stage1.drive_pressure_angle_deg": "20:34:60", "errors.ring.eccentricit
 
 TOLERANCES = Path(__file__).resolve().parents[3] / "examples" / "tolerances-fixed-6um.toml"
 # Monte Carlo grids: 2 × 2 points of 3000 samples in chunks of 1000 (12 files, ~0.2 s of work) …
-MC_SMALL = {"errors.ring.eccentricity_um": [0, 20], "stage1.drive_pressure_angle_deg": [20.0, 30.0]}
+# (the model's own error fields do not enter a Monte Carlo study: the tolerances draw them)
+MC_SMALL = {"coupling.stiffness_n_per_m": [5e9, 1e10], "stage1.drive_pressure_angle_deg": [20.0, 30.0]}
 # … and 4 points × 12 288 samples in chunks of 2048 (24 tasks of ~30 ms): to kill a worker mid-study
-MC_LARGE = {"errors.ring.eccentricity_um": [0, 10, 20, 30]}
+MC_LARGE = {"stage1.drive_pressure_angle_deg": [20.0, 24.0, 28.0, 32.0]}
 
 
 def _files(out: Path):
@@ -68,13 +69,13 @@ def test_monte_carlo_grid_equals_one_machine_runs_and_resumes(tmp_path):
     assert table.equals(pd.read_parquet(tmp_path / "summary.parquet"))  # ONE table file
     assert distributed.aggregate(tmp_path, use_dask=True).equals(table)  # read_parquet route
     base = epicyclic.Model.preset("paper")
-    for p, (ecc, angle) in enumerate([(0, 20.0), (0, 30.0), (20, 20.0), (20, 30.0)]):
-        model = base.copy().set("errors.ring.eccentricity_um", ecc).set("stage1.drive_pressure_angle_deg", angle)
+    for p, (k, angle) in enumerate([(5e9, 20.0), (5e9, 30.0), (1e10, 20.0), (1e10, 30.0)]):
+        model = base.copy().set("coupling.stiffness_n_per_m", k).set("stage1.drive_pressure_angle_deg", angle)
         one = epicyclic.monte_carlo(model, TOLERANCES, samples=3000, seed=2026)
         # exact order statistics and compensated sums over all chunks: the one-machine summary
         assert json.loads(table["summary"][p]) == one.summary, p
         assert table["stage1_p95"][p] == one.stages[0]["p95"] and table["stage2_q0.99"][p] == one.stages[1]["p99"]
-        assert table["errors.ring.eccentricity_um"][p] == ecc and table["stage1.drive_pressure_angle_deg"][p] == angle
+        assert table["coupling.stiffness_n_per_m"][p] == k and table["stage1.drive_pressure_angle_deg"][p] == angle
         assert distributed.point_records(tmp_path, p).equals(one.records), p
     # resume: a lost chunk is computed again (same bytes), the others are not touched
     before = {p: os.stat(p).st_mtime_ns for p in paths}
@@ -92,6 +93,25 @@ def test_monte_carlo_grid_equals_one_machine_runs_and_resumes(tmp_path):
     with pytest.raises(ModelError) as info:  # a bad tolerance is refused before any task runs
         distributed.monte_carlo_grid("paper", {"monte_carlo": {"quantiles": [2.0]}}, MC_SMALL, 10, 1, out=tmp_path / "x")
     assert info.value.field == "monte_carlo.quantiles[0]" and not (tmp_path / "x").exists()
+
+
+def test_monte_carlo_grid_over_tolerance_fields(tmp_path):
+    # tolerance classes × a model field: the tolerance axis sets the tolerance file's field
+    class5 = TOLERANCES.with_name("tolerances-class5.toml")
+    grid = {"tolerances.gears.sun": [4, 6], "stage1.drive_pressure_angle_deg": [20.0, 30.0]}
+    distributed.monte_carlo_grid("paper", class5, grid, samples=1500, seed=1, out=tmp_path, chunk=1000)
+    table = distributed.aggregate(tmp_path)
+    assert table["tolerances.gears.sun"].tolist() == [4, 4, 6, 6]
+    text = class5.read_text().replace("sun = 5", "sun = 6", 1)
+    assert text != class5.read_text()
+    model = epicyclic.Model.preset("paper").set("stage1.drive_pressure_angle_deg", 30.0)
+    one = epicyclic.monte_carlo(model, text, samples=1500, seed=1)
+    assert json.loads(table["summary"][3]) == one.summary
+    assert table["stage1_p95"][2] != table["stage1_p95"][3]  # the model axis changes the result
+    assert table["stage1_p95"][1] != table["stage1_p95"][3]  # and so does the tolerance class
+    with pytest.raises(ModelError) as info:
+        distributed.monte_carlo_grid("paper", class5, {"tolerances.gears.sun": [99]}, 10, 1, out=tmp_path / "bad")
+    assert info.value.field == "tolerances.gears.sun"
 
 
 def test_sweep_aggregate_is_the_sweep_table(tmp_path):

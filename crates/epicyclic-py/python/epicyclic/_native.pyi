@@ -1,6 +1,8 @@
 # Type stubs of the compiled core (crates/epicyclic-py/src). Models cross as TOML text.
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
+import numpy
+
 __version__: str
 
 def presets() -> List[Tuple[str, str]]: ...
@@ -34,3 +36,27 @@ def sweep(
     indices: Optional[Tuple[int, int]] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, Any]: ...
+def monte_carlo(
+    model: str,
+    tolerances: str,
+    tolerances_json: bool = False,
+    origin: Optional[str] = None,
+    samples: Optional[int] = None,
+    seed: Optional[int] = None,
+    chunk_size: Optional[int] = None,
+    threads: Optional[int] = None,
+    indices: Optional[Tuple[int, int]] = None,
+    records: bool = True,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> Dict[str, Any]: ...
+def mc_summary(
+    model: str,
+    tolerances: str,
+    values: "numpy.ndarray",
+    tolerances_json: bool = False,
+    samples: Optional[int] = None,
+    seed: Optional[int] = None,
+    chunk_size: Optional[int] = None,
+) -> str: ...
+def tolerances_canonical(tolerances: str, tolerances_json: bool = False, origin: Optional[str] = None) -> str: ...
+def grid_points(model: str, grid: Dict[str, Any]) -> List[Tuple[List[Tuple[str, str]], str]]: ...

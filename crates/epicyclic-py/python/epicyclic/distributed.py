@@ -8,14 +8,16 @@ method, chunk): it runs the library's parallel sweep over its points (:func:`epi
 with ``indices``) and writes one Parquet file ``out/point=all/chunk=C.parquet`` atomically (a
 temporary file in the same directory, then a rename), returning its path. A sweep's points are
 cheap (under a millisecond each) against a task's ~5 ms of scheduling, so a task is a chunk of
-points, never one; a Monte Carlo study (one directory ``point=P`` per grid point, its sample
-chunks inside) will use the same layout. Existing chunk files are skipped, so submitting the same
+points, never one. A Monte Carlo grid (:func:`monte_carlo_grid`) has one directory
+``point=P`` per grid point, its chunks of samples inside (``out/point=P/chunk=C.parquet``), every
+task a pure function of (model at the point, tolerances, seed, chunk). Existing chunk files are skipped, so submitting the same
 study again after any failure (a killed worker, a lost cluster, Ctrl-C) computes only the missing
 chunks. Rows are bitwise independent of threads, workers and order, and the Parquet writer is
 deterministic, so the files are byte-identical with ``client=None`` (the same tasks run locally)
 and on any cluster.
 
 ``out/study.json`` records the definition; a directory holding a different study is refused.
+:func:`aggregate` writes the per-point summaries as one table, ``out/summary.parquet``.
 """
 
 import hashlib
@@ -23,7 +25,7 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Union
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 from ._errors import ModelError
 from ._model import Model, as_model
@@ -204,6 +206,50 @@ def mc_chunk(
     return path
 
 
+TOLERANCE_AXES = ("tolerances.", "monte_carlo.")
+
+
+def _set_path(tree: Dict[str, Any], path: str, value: Any) -> None:
+    """Sets the dotted ``path`` of a nested dict (tables created as needed)."""
+    *tables, key = path.split(".")
+    for name in tables:
+        tree = tree.setdefault(name, {})
+        if not isinstance(tree, dict):
+            raise ModelError(f"{path}: {name} is not a table of the tolerance file", path)
+    tree[key] = value
+
+
+def _mc_points(model_toml: str, tolerances: str, grid: Dict[str, Any]) -> List[Tuple[Dict[str, Any], str, str]]:
+    """The points of a Monte Carlo grid in grid-index order (first key slowest):
+    ``(overrides {path: value}, model text, tolerance JSON)``. Paths under ``tolerances.`` or
+    ``monte_carlo.`` set the tolerance file (values: a sequence); every other path is a model
+    field (values as for :func:`epicyclic.sweep`)."""
+    import itertools
+
+    from . import _native
+    from ._monte_carlo import canonical_tolerances
+
+    axes = []
+    for path, values in grid.items():
+        if path.startswith(TOLERANCE_AXES):
+            if isinstance(values, str):
+                raise ModelError(f"{path} = {values!r}: a tolerance axis takes a list of values", path)
+            axes.append((path, True, list(values)))
+        else:  # the model axis's values as the CLI's grid writes them (checked against the model)
+            texts = [dict(o)[path] for o, _ in _native.grid_points(model_toml, {path: values})]
+            axes.append((path, False, texts))
+    points = []
+    for combination in itertools.product(*[values for _, _, values in axes]):
+        m, tol = Model(model_toml), json.loads(tolerances)
+        for (path, is_tolerance, _), value in zip(axes, combination):
+            if is_tolerance:
+                _set_path(tol, path, value)
+            else:
+                m.set(path, value)
+        points.append((dict(zip([a[0] for a in axes], combination)), m.to_toml(), canonical_tolerances(tol)))
+    return points
+
+
 def _mc_definition(model: Model, tolerances: str, grid: Dict[str, Any], samples: int, seed: int, chunk: int, points) -> Dict[str, Any]:
     return {
         "kind": "monte_carlo_grid",
@@ -213,7 +259,7 @@ def _mc_definition(model: Model, tolerances: str, grid: Dict[str, Any], samples:
         "samples": samples,
         "seed": seed,
         "chunk": chunk,
-        "points": [dict(overrides) for overrides, _ in points],
+        "points": [overrides for overrides, _, _ in points],
         "layout": "point=P/chunk=C.parquet",
     }
 
@@ -230,7 +276,9 @@ def monte_carlo_grid(
     threads: Optional[int] = None,
 ) -> List[str]:
     """A grid of tolerance Monte Carlo studies (MONTECARLO.md §6): at every point of ``grid``
-    (``{path: values}`` over model fields, as :func:`epicyclic.sweep`) the study of
+    (``{path: values}``, first key slowest: model fields as for :func:`epicyclic.sweep`, or
+    tolerance-file fields under ``tolerances.`` / ``monte_carlo.`` with a list of values, e.g.
+    ``{"tolerances.gears.sun": [4, 5, 6]}``) the study of
     :func:`epicyclic.monte_carlo` with ``tolerances`` (path, TOML text or dict), ``samples``
     samples and ``seed``. Returns the chunk paths, point by point in chunk order.
 
@@ -252,14 +300,15 @@ def monte_carlo_grid(
     m = as_model(model)
     tol = canonical_tolerances(tolerances)
     plain = _grid(grid)
-    points = _native.grid_points(m.to_toml(), plain)
-    # the study at the first point is built (and checked) before any work is shipped
-    _native.monte_carlo(points[0][1], tol, tolerances_json=True, samples=samples, seed=seed, indices=(0, 0))
+    points = _mc_points(m.to_toml(), tol, plain)
+    # every point's study is built (and checked) before any work is shipped: ~1 ms each
+    for _, text, point_tol in points:
+        _native.monte_carlo(text, point_tol, tolerances_json=True, samples=samples, seed=seed, indices=(0, 0))
     root = Path(out)
     _claim(root, _mc_definition(m, tol, plain, samples, seed, chunk, points))
     tasks = [
-        (text, tol, samples, seed, c * chunk, min((c + 1) * chunk, samples), str(root / f"point={p}" / _chunk_name(c)), threads)
-        for p, (_, text) in enumerate(points)
+        (text, point_tol, samples, seed, c * chunk, min((c + 1) * chunk, samples), str(root / f"point={p}" / _chunk_name(c)), threads)
+        for p, (_, text, point_tol) in enumerate(points)
         for c in range(-(-samples // chunk))
     ]
     if client is None:
@@ -284,8 +333,11 @@ def point_records(out: Union[str, "os.PathLike[str]"], point: int, use_dask: boo
     return frame.sort_values("sample", ignore_index=True)
 
 
-def _typed(text: str) -> Any:
-    """An axis value text as a number when it is one (``"26.0"`` → 26.0), else the text."""
+def _typed(text: Any) -> Any:
+    """An axis value text as a number when it is one (``"26.0"`` → 26.0), else the text (a
+    tolerance axis value is kept as given)."""
+    if not isinstance(text, str):
+        return text
     try:
         value = json.loads(text)
     except ValueError:
@@ -293,7 +345,7 @@ def _typed(text: str) -> Any:
     return value if isinstance(value, (int, float)) and not isinstance(value, bool) else text
 
 
-def _summary_row(study: Dict[str, Any], point: int, model_toml: str, out: str, use_dask: bool) -> Dict[str, Any]:
+def _summary_row(study: Dict[str, Any], point: int, model_toml: str, tolerances: str, out: str, use_dask: bool) -> Dict[str, Any]:
     """One point's row: its axis values and the summary of all its records (the library's
     `summarise`, the same call as a one-machine :func:`epicyclic.monte_carlo`)."""
     from . import _native
@@ -304,7 +356,7 @@ def _summary_row(study: Dict[str, Any], point: int, model_toml: str, out: str, u
     names = [n for n in names if n != "point"]  # dask adds the hive partition as a column
     text = _native.mc_summary(
         model_toml,
-        json.dumps(study["tolerances"]),
+        tolerances,
         records_array(frame, names),
         tolerances_json=True,
         samples=study["samples"],
@@ -372,8 +424,8 @@ def aggregate(out: Union[str, "os.PathLike[str]"], client: Any = None, use_dask:
     else:
         from . import _native
 
-        points = _native.grid_points(study["model"], study["grid"])
-        args = [(study, p, text, str(root), use_dask) for p, (_, text) in enumerate(points)]
+        points = _mc_points(study["model"], json.dumps(study["tolerances"]), study["grid"])
+        args = [(study, p, text, tol, str(root), use_dask) for p, (_, text, tol) in enumerate(points)]
         if client is None:
             rows = [_summary_row(*a) for a in args]
         else:
