@@ -149,3 +149,13 @@ def test_progress_and_frame(study):
     assert isinstance(got.records, pd.DataFrame) and got.records.shape == (N, len(study.records))
     assert got.records["contact_loss"].dtype == bool and not math.isnan(got.records["lsc_stage1"].mean())
     assert list(got.stage_table()["p95"]) == [s["p95"] for s in study.stages]
+
+
+def test_nonlinear_model_is_refused_naming_the_field(run_cli):
+    done = run_cli("mc", "--tolerances", str(TOLERANCES), "--samples", "10", "--set", 'stage1.law={kind="ContactLoss"}')
+    assert done.returncode == 2
+    model = epicyclic.Model.preset("paper").set("stage1.law", {"kind": "ContactLoss"})
+    with pytest.raises(ModelError) as info:
+        epicyclic.monte_carlo(model, TOLERANCES, samples=10)
+    assert info.value.field == "stage1.law"
+    assert done.stderr == f"error: {info.value}\n"
