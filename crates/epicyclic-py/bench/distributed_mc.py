@@ -82,14 +82,17 @@ def main():
         rows[name] = t
         print(f"{t:8.3f} s  {name}", flush=True)
 
-    row("CLI mc per point --threads 1", best(lambda: cli(1)))
-    row("CLI mc per point --threads 2", best(lambda: cli(2)))
-    row("epicyclic.monte_carlo loop threads=1", best(lambda: loop(1)))
-    row("epicyclic.monte_carlo loop threads=2", best(lambda: loop(2)))
-    agg = []
-    row("distributed.monte_carlo_grid client=None threads=1", best(lambda: study(None, 1, agg)))
-    print(f"{agg[-1]:8.3f} s  (aggregate, pandas, 20 points)", flush=True)
-    serial = rows["epicyclic.monte_carlo loop threads=1"]
+    if os.environ.get("CLUSTER_ONLY"):  # only the cluster rows (serial loop time from the environment)
+        serial = float(os.environ["SERIAL_S"])
+    else:
+        row("CLI mc per point --threads 1", best(lambda: cli(1)))
+        row("CLI mc per point --threads 2", best(lambda: cli(2)))
+        row("epicyclic.monte_carlo loop threads=1", best(lambda: loop(1)))
+        row("epicyclic.monte_carlo loop threads=2", best(lambda: loop(2)))
+        agg = []
+        row("distributed.monte_carlo_grid client=None threads=1", best(lambda: study(None, 1, agg)))
+        print(f"{agg[-1]:8.3f} s  (aggregate, pandas, 20 points)", flush=True)
+        serial = rows["epicyclic.monte_carlo loop threads=1"]
     tasks = POINTS * -(-SAMPLES // CHUNK)
     for workers in (1, 2):
         with LocalCluster(
