@@ -8,7 +8,7 @@
 //! values, so the numbers are bitwise the CLI's. `mc_summary` summarises records gathered
 //! elsewhere (the chunk files of a distributed study) with the same call.
 
-use crate::errors::{from_model, model_error};
+use crate::errors::{from_model, model_error, solve_error};
 use crate::model::spec;
 use crate::results::SIGNAL_INTERVAL;
 use epicyclic::study::monte_carlo::{
@@ -147,10 +147,8 @@ fn evaluate(
     if let Some(e) = error {
         return Err(e);
     }
-    let parts = parts
-        .ok()
-        .flatten()
-        .ok_or_else(|| model_error("a Monte Carlo worker thread panicked".into(), None))?;
+    let parts =
+        parts.ok().flatten().ok_or_else(|| solve_error("a Monte Carlo worker thread panicked".into()))?;
     let mut all = Records { start: range.start, width: mc.layout.width(), values: Vec::new() };
     for p in &parts {
         all.extend(p);
