@@ -207,8 +207,9 @@ pub fn binom_cdf(k: i64, n: u64, p: f64) -> f64 {
     neumaier((lo..=k as u64).map(|j| ln_pmf(j, n, p).exp())).min(1.0)
 }
 
-/// The binomial CDF of Bin(n, p) tabulated over the range that carries the mass (±40 σ), built
-/// once by the pmf recurrence from a log-space start.
+/// The binomial CDF of Bin(n, p) tabulated over the range that carries the mass (±40 σ). The
+/// pmf starts from its mode in log space and follows the ratio recurrence outward both ways: a
+/// start at the range's end would underflow (e^−800 at 40 σ) and zero the whole table.
 struct CdfTable {
     lo: i64,
     cdf: Vec<f64>,
@@ -220,17 +221,28 @@ impl CdfTable {
         let sd = (mean * (1.0 - p)).sqrt();
         let lo = (mean - 40.0 * sd - 10.0).max(0.0) as u64;
         let hi = ((mean + 40.0 * sd + 10.0) as u64).min(n);
-        let mut pmf = ln_pmf(lo, n, p).exp();
+        let mode = (((n + 1) as f64 * p).floor() as u64).clamp(lo, hi);
         let ratio = p / (1.0 - p);
-        let (mut s, mut c) = (0.0_f64, 0.0_f64);
-        let mut cdf = Vec::with_capacity((hi - lo + 1) as usize);
-        for k in lo..=hi {
-            let t = s + pmf;
-            c += if s.abs() >= pmf.abs() { (s - t) + pmf } else { (pmf - t) + s };
-            s = t;
-            cdf.push((s + c).min(1.0));
-            pmf *= (n - k) as f64 / (k + 1) as f64 * ratio;
+        let mut pmf = vec![0.0_f64; (hi - lo + 1) as usize];
+        pmf[(mode - lo) as usize] = ln_pmf(mode, n, p).exp();
+        for k in mode..hi {
+            let i = (k - lo) as usize;
+            pmf[i + 1] = pmf[i] * (n - k) as f64 / (k + 1) as f64 * ratio;
         }
+        for k in (lo + 1..=mode).rev() {
+            let i = (k - lo) as usize;
+            pmf[i - 1] = pmf[i] * k as f64 / (n - k + 1) as f64 / ratio;
+        }
+        let (mut s, mut c) = (0.0_f64, 0.0_f64);
+        let cdf = pmf
+            .iter()
+            .map(|&t_k| {
+                let t = s + t_k;
+                c += if s.abs() >= t_k.abs() { (s - t) + t_k } else { (t_k - t) + s };
+                s = t;
+                (s + c).min(1.0)
+            })
+            .collect();
         Self { lo: lo as i64, cdf }
     }
 
@@ -489,6 +501,27 @@ mod tests {
     fn binomial_cdf_exact_small_case() {
         assert!((binom_cdf(1, 4, 0.5) - 5.0 / 16.0).abs() < 1e-14);
         assert!((binom_cdf(3, 4, 0.5) - 15.0 / 16.0).abs() < 1e-14);
+    }
+
+    /// The tabulated CDF equals the log-space sum at the median of a large sample, where a table
+    /// started at −40 σ underflowed to all zeros (n = 2000, p = 0.5 gave the sample maximum as
+    /// the median's interval). The interval must bracket rank n p within the normal
+    /// approximation's ±1.96 σ to a couple of ranks. Tolerance: both sides carry lgamma's
+    /// rounding, ≈ 1e-16 of lgamma(n + 1) ≈ 1e6 at n = 1e5, i.e. ~1e-10 relative on a pmf.
+    #[test]
+    fn median_interval_of_a_large_sample() {
+        for n in [1500_u64, 2000, 100_000] {
+            let t = CdfTable::new(n, 0.5);
+            for k in [n / 2 - 30, n / 2, n / 2 + 30] {
+                let table = t.cdf[(k as i64 - t.lo) as usize];
+                let direct = binom_cdf(k as i64, n, 0.5);
+                assert!((table - direct).abs() < 1e-9 * direct, "n {n} k {k}: {table} vs {direct}");
+            }
+            let (r1, r2) = order_statistic_interval(n, 0.5, 0.95);
+            let half = 1.96 * (n as f64 * 0.25).sqrt();
+            assert!((r1 as f64 - (n as f64 / 2.0 - half)).abs() < 3.0, "n {n} r1 {r1}");
+            assert!((r2 as f64 - (n as f64 / 2.0 + half)).abs() < 3.0, "n {n} r2 {r2}");
+        }
     }
 
     /// Clopper–Pearson with no successes has the closed form 1 − (α/2)^{1/n}.
