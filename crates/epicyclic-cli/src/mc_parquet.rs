@@ -8,7 +8,7 @@ use epicyclic::study::monte_carlo::{ColumnType, RecordLayout, Records};
 use parquet::basic::{Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
-use parquet::file::properties::WriterProperties;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::file::writer::SerializedFileWriter;
 use parquet::record::RowAccessor;
@@ -47,8 +47,13 @@ pub fn write(path: &Path, records: &Records, layout: &RecordLayout, checksum: u6
         records.start,
         records.rows()
     );
+    // plain encoding without dictionaries or page statistics: the float columns are all distinct
+    // values (a dictionary only costs hashing before the writer falls back), and the readers
+    // (ours, pandas, polars, DuckDB) need neither
     let props = WriterProperties::builder()
         .set_key_value_metadata(Some(vec![KeyValue::new("epicyclic.chunk".to_string(), meta)]))
+        .set_dictionary_enabled(false)
+        .set_statistics_enabled(EnabledStatistics::None)
         .build();
     let mut writer = SerializedFileWriter::new(file, Arc::new(schema(layout)?), Arc::new(props))?;
     let mut group = writer.next_row_group()?;

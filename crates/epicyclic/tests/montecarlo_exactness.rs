@@ -243,6 +243,79 @@ fn mc17_certified_maximum_against_a_dense_oracle() {
     }
 }
 
+const FIXED_6UM: &str = include_str!("../../../examples/tolerances-fixed-6um.toml");
+
+/// Dense extrema of R_i = N F_i / S over one period: every local maximum and minimum of a
+/// 4096-point grid polished by golden section in its two neighbouring cells.
+fn dense_extrema(r: &dyn Fn(f64) -> f64) -> (f64, f64) {
+    let dense = 4096;
+    let h = std::f64::consts::TAU / dense as f64;
+    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+    for l in 0..dense {
+        let th = l as f64 * h;
+        let (a, b, c) = (r(th - h), r(th), r(th + h));
+        for sign in [1.0, -1.0] {
+            if sign * b >= sign * a && sign * b >= sign * c {
+                let (mut x0, mut x1) = (th - h, th + h);
+                for _ in 0..80 {
+                    let (m1, m2) = (x0 + 0.382 * (x1 - x0), x0 + 0.618 * (x1 - x0));
+                    if sign * r(m1) < sign * r(m2) {
+                        x0 = m1;
+                    } else {
+                        x1 = m2;
+                    }
+                }
+                let v = r(0.5 * (x0 + x1));
+                if sign > 0.0 {
+                    hi = hi.max(v).max(b);
+                } else {
+                    lo = lo.min(v).min(b);
+                }
+            }
+        }
+    }
+    (hi, lo)
+}
+
+/// MC17 for every record extremum: each star's certified maximum and minimum equal the dense
+/// oracle to 1e-12 (a wrong basin shows as 1e-8 or more). Sample 81525 of the MC4 setting has
+/// two local minima of star 1 in adjacent grid cells, 7.7e-8 apart in value (a refinement that
+/// starts in the wrong one and is not redone from the other cell misses the deeper one).
+#[test]
+fn mc17_star_extrema_against_a_dense_oracle() {
+    for (tol, seed, samples) in
+        [(FIXED_6UM, 2026, vec![81525, 0, 1, 2, 3, 4, 5]), (CLASS5, 5, (40..48).collect::<Vec<u64>>())]
+    {
+        let (_, mc) = study(&paper(), tol);
+        let mut ev = SampleEvaluator::new(&mc.map);
+        let mut row = vec![0.0; mc.layout.width()];
+        for &sample in &samples {
+            ev.sample(seed, sample, 0, &mut row);
+            let c = ev.coefficients().to_vec();
+            for (k, st) in mc.map.stages.iter().enumerate() {
+                let n = st.meshes.len();
+                for i in 0..n {
+                    let r = |th: f64| {
+                        let s: f64 = st.meshes.iter().map(|&m| force(&mc, &c, m, th)).sum();
+                        n as f64 * force(&mc, &c, st.meshes[i], th) / s
+                    };
+                    let (hi, lo) = dense_extrema(&r);
+                    let col = mc.layout.star_max_column(k, i);
+                    let (max, min) = (row[col], row[col + n]);
+                    assert!(
+                        (max - hi).abs() < 1e-12,
+                        "sample {sample} stage {k} star {i}: max {max} against {hi}"
+                    );
+                    assert!(
+                        (min - lo).abs() < 1e-12,
+                        "sample {sample} stage {k} star {i}: min {min} against {lo}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// MC18: records are bitwise identical on 1 and 2 threads, and extending n → 2n leaves the
 /// first n records bitwise unchanged (chunks of 4096: the 2n run reuses no state).
 #[test]

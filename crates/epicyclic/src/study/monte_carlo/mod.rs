@@ -37,6 +37,7 @@ mod sensitivity;
 mod sources;
 mod spec;
 mod summary;
+mod trig;
 mod validate;
 
 pub use allocate::{allocate, Allocation, AllocationRequest, Trial};

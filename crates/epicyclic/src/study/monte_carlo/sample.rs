@@ -1,7 +1,7 @@
 //! One sample (§2.3): draw the sources, form the coefficients, evaluate the grid, certify the
 //! extrema of every star's load ratio and write the record (§3.1).
 
-use super::extrema::{curvature_bound, force_min_slack, refine, Trig};
+use super::extrema::{curvature_bound, force_min_slack, interval_bound, parabola_vertex, Refiner, Trig};
 use super::influence::InfluenceMap;
 use super::rng::uniforms;
 use std::f64::consts::TAU;
@@ -107,30 +107,91 @@ pub struct SampleEvaluator<'a> {
     nt: usize,
     nc: usize,
     harmonics: Vec<f64>,
-    /// basis[r * nt + l]: 1, cos n₁θ_l, −sin n₁θ_l, …
-    basis: Vec<f64>,
+    /// Per block of [`BLOCK`] grid points, per coefficient r ≥ 1 (cos n₁θ, −sin n₁θ, …), the
+    /// basis values of the block's points.
+    blocks: Vec<f64>,
     coef: Vec<f64>,
+    /// 𝒜₀, 𝒜₁, 𝒜₂ of every mesh force.
+    sums: Vec<[f64; 3]>,
     sum: Vec<f64>,
     grid: Vec<f64>,
-    sgrid: Vec<f64>,
-    cs: Vec<(f64, f64)>,
+    /// N / S(θ_l) of the current stage.
+    inv: Vec<f64>,
+    /// R_i(θ_l) of one star.
+    ratio: Vec<f64>,
+    refiner: Refiner,
     /// Source values of the current sample.
     pub inputs: Vec<(f64, f64)>,
 }
+
+/// One star's grid cells for the refinement of its extrema.
+struct Cell<'c> {
+    /// R_i(θ_l).
+    ratio: &'c [f64],
+    /// Coefficients of F_i and of S.
+    fc: &'c [f64],
+    sum: &'c [f64],
+    stars: f64,
+    /// Grid step [rad].
+    h: f64,
+    /// B₂h²/2.
+    c: f64,
+}
+
+impl Cell<'_> {
+    /// sign · R at grid point l (periodic).
+    fn v(&self, l: usize, sign: f64) -> f64 {
+        // n_t is a power of two
+        sign * self.ratio[l & (self.ratio.len() - 1)]
+    }
+
+    /// Upper bound of sign · R over the cell of l from the interval bounds of its two halves.
+    fn bound(&self, l: usize, sign: f64) -> f64 {
+        let nt = self.ratio.len();
+        let x = self.v(l, sign);
+        interval_bound(x, self.v(l + 1, sign), self.c, 0.5).max(interval_bound(
+            x,
+            self.v(l + nt - 1, sign),
+            self.c,
+            0.5,
+        ))
+    }
+
+    /// Refines the cell of l for the maximum of sign · R: (sign · R, θ). The refinement starts
+    /// at the vertex of the parabola through the three grid values; it counts for the cell when
+    /// it ends inside it, otherwise the cell is refined again from its grid point, as the spec's
+    /// band search does.
+    fn refine(&self, refiner: &mut Refiner, l: usize, sign: f64) -> (f64, f64) {
+        let (nt, h) = (self.ratio.len(), self.h);
+        refiner.expand(self.fc, self.sum, l);
+        let start = parabola_vertex(self.v(l + nt - 1, sign), self.v(l, sign), self.v(l + 1, sign), h);
+        let (mut r, mut d) = refiner.refine(self.stars, start, h, sign);
+        if d.abs() > 0.5 * h && start != 0.0 {
+            let (r0, d0) = refiner.refine(self.stars, 0.0, h, sign);
+            if r0 > r {
+                (r, d) = (r0, d0);
+            }
+        }
+        (r, l as f64 * h + d)
+    }
+}
+
+/// Grid points of the evaluation loops per block (n_t is a power of two ≥ 32).
+const BLOCK: usize = 8;
 
 impl<'a> SampleEvaluator<'a> {
     /// Buffers for `map`.
     pub fn new(map: &'a InfluenceMap) -> Self {
         let nt = map.grid_points();
         let nc = map.coefficient_count();
-        let mut basis = vec![0.0; nc * nt];
-        basis[..nt].iter_mut().for_each(|v| *v = 1.0);
-        for (h, &n) in map.harmonics.iter().enumerate() {
-            for l in 0..nt {
+        let refiner = Refiner::new(&map.harmonics, nt);
+        let mut blocks = Vec::with_capacity((nc - 1) * nt);
+        for b in 0..nt / BLOCK {
+            for h in 0..map.harmonics.len() {
                 // exact table index (n l mod n_t) keeps the grid values reproducible
-                let (s, c) = (TAU * ((n as usize * l) % nt) as f64 / nt as f64).sin_cos();
-                basis[(1 + 2 * h) * nt + l] = c;
-                basis[(2 + 2 * h) * nt + l] = -s;
+                let points = b * BLOCK..(b + 1) * BLOCK;
+                blocks.extend(points.clone().map(|l| refiner.table(h, l).0));
+                blocks.extend(points.map(|l| -refiner.table(h, l).1));
             }
         }
         Self {
@@ -139,12 +200,14 @@ impl<'a> SampleEvaluator<'a> {
             nt,
             nc,
             harmonics: map.harmonics.iter().map(|&n| f64::from(n)).collect(),
-            basis,
+            blocks,
             coef: vec![0.0; map.mesh_count() * nc],
+            sums: vec![[0.0; 3]; map.mesh_count()],
             sum: vec![0.0; nc],
             grid: vec![0.0; map.mesh_count() * nt],
-            sgrid: vec![0.0; nt],
-            cs: vec![(0.0, 0.0); map.harmonics.len()],
+            inv: vec![0.0; nt],
+            ratio: vec![0.0; nt],
+            refiner,
             inputs: vec![(0.0, 0.0); map.columns.len()],
         }
     }
@@ -174,22 +237,33 @@ impl<'a> SampleEvaluator<'a> {
         self.evaluate_coefficients(row);
     }
 
-    /// Evaluates the current coefficients into `row`.
-    pub fn evaluate_coefficients(&mut self, row: &mut [f64]) {
+    /// F_m(θ_l) = A₀ + Σ_r c_r basis_r(θ_l) of every mesh, in blocks of grid points held in
+    /// registers (the same sum order as term by term, so the same values).
+    fn fill_grid(&mut self) {
         let (nt, nc) = (self.nt, self.nc);
         for m in 0..self.map.mesh_count() {
+            let c = &self.coef[m * nc..(m + 1) * nc];
             let g = &mut self.grid[m * nt..(m + 1) * nt];
-            g.copy_from_slice(&self.basis[..nt]);
-            let c0 = self.coef[m * nc];
-            g.iter_mut().for_each(|v| *v *= c0);
-            for r in 1..nc {
-                let c = self.coef[m * nc + r];
-                for (v, b) in g.iter_mut().zip(&self.basis[r * nt..(r + 1) * nt]) {
-                    *v += c * b;
+            // without harmonics every force is its constant A₀
+            g.fill(c[0]);
+            let rows = (nc - 1) * BLOCK;
+            for (out, block) in g.chunks_exact_mut(BLOCK).zip(self.blocks.chunks_exact(rows.max(1))) {
+                let mut acc = [c[0]; BLOCK];
+                for (&cr, basis) in c[1..].iter().zip(block.chunks_exact(BLOCK)) {
+                    for (a, &v) in acc.iter_mut().zip(basis) {
+                        *a += cr * v;
+                    }
                 }
+                out.copy_from_slice(&acc);
             }
+            self.sums[m] = Trig { c, n: &self.harmonics }.sums();
         }
-        let h = TAU / nt as f64;
+    }
+
+    /// Evaluates the current coefficients into `row`.
+    pub fn evaluate_coefficients(&mut self, row: &mut [f64]) {
+        self.fill_grid();
+        let h = TAU / self.nt as f64;
         let mut col = 1;
         let mut fallback = false;
         for k in 0..self.map.stages.len() {
@@ -206,75 +280,32 @@ impl<'a> SampleEvaluator<'a> {
     /// maxima…, minima…]); returns whether a candidate limit was exceeded.
     fn stage(&mut self, k: usize, h: f64, out: &mut [f64]) -> bool {
         let (nt, nc) = (self.nt, self.nc);
-        let meshes = &self.map.stages[k].meshes;
+        let map = self.map;
+        let meshes = &map.stages[k].meshes;
         let n = meshes.len();
         let stars = n as f64;
         self.sum.iter_mut().for_each(|v| *v = 0.0);
-        self.sgrid.iter_mut().for_each(|v| *v = 0.0);
+        self.inv.iter_mut().for_each(|v| *v = 0.0);
         for &m in meshes {
             for (s, c) in self.sum.iter_mut().zip(&self.coef[m * nc..(m + 1) * nc]) {
                 *s += c;
             }
-            for (s, g) in self.sgrid.iter_mut().zip(&self.grid[m * nt..(m + 1) * nt]) {
+            for (s, g) in self.inv.iter_mut().zip(&self.grid[m * nt..(m + 1) * nt]) {
                 *s += g;
             }
         }
-        let sum = Trig { c: &self.sum, n: &self.harmonics };
+        self.inv.iter_mut().for_each(|s| *s = stars / *s);
+        let sum_sums = Trig { c: &self.sum, n: &self.harmonics }.sums();
         let mut fallback = false;
         let (mut best, mut best_star, mut best_theta) = (f64::NEG_INFINITY, 0, 0.0);
         let mut worst = f64::INFINITY;
         for (i, &m) in meshes.iter().enumerate() {
-            let f = Trig { c: &self.coef[m * nc..(m + 1) * nc], n: &self.harmonics };
-            let g = &self.grid[m * nt..(m + 1) * nt];
-            let band = h * h / 8.0 * curvature_bound(f, sum, stars);
-            let r = |l: usize| stars * g[l] / self.sgrid[l];
-            let (mut gmax, mut gmin) = (f64::NEG_INFINITY, f64::INFINITY);
-            let (mut lmax, mut lmin) = (0, 0);
-            for l in 0..nt {
-                let v = r(l);
-                if v > gmax {
-                    (gmax, lmax) = (v, l);
-                }
-                if v < gmin {
-                    (gmin, lmin) = (v, l);
-                }
+            for ((r, g), v) in self.ratio.iter_mut().zip(&self.grid[m * nt..(m + 1) * nt]).zip(&self.inv) {
+                *r = g * v;
             }
-            let (mut vmax, mut tmax) = (gmax, lmax as f64 * h);
-            let mut vmin = gmin;
-            let (mut nmax, mut nmin) = (0, 0);
-            // without harmonics every R_i is constant in θ: the grid value is exact
-            if !self.harmonics.is_empty() {
-                // refine the best grid points first: a candidate l whose value cannot beat the best
-                // refined value, R(θ_l) + band ≤ best, holds no better extremum within h/2 (the
-                // extremum's nearest grid point lies within the band of it), so it is skipped
-                let (rv, t) = refine(f, sum, stars, lmax as f64 * h, h, 1.0, &mut self.cs);
-                if rv > vmax {
-                    (vmax, tmax) = (rv, t);
-                }
-                let (rv, _) = refine(f, sum, stars, lmin as f64 * h, h, -1.0, &mut self.cs);
-                vmin = vmin.min(-rv);
-                for l in 0..nt {
-                    let v = r(l);
-                    let theta = l as f64 * h;
-                    if v >= gmax - band {
-                        nmax += 1;
-                        if l != lmax && v + band > vmax {
-                            let (rv, t) = refine(f, sum, stars, theta, h, 1.0, &mut self.cs);
-                            if rv > vmax {
-                                (vmax, tmax) = (rv, t);
-                            }
-                        }
-                    }
-                    if v <= gmin + band {
-                        nmin += 1;
-                        if l != lmin && v - band < vmin {
-                            let (rv, _) = refine(f, sum, stars, theta, h, -1.0, &mut self.cs);
-                            vmin = vmin.min(-rv);
-                        }
-                    }
-                }
-            }
-            fallback |= nmax > CANDIDATE_LIMIT || nmin > CANDIDATE_LIMIT;
+            let b2 = curvature_bound(self.sums[m], self.sum[0], sum_sums, stars);
+            let ([vmax, vmin], tmax, over) = self.star_extrema(m, stars, b2, h);
+            fallback |= over;
             out[4 + i] = vmax;
             out[4 + n + i] = vmin;
             if vmax > best {
@@ -289,17 +320,83 @@ impl<'a> SampleEvaluator<'a> {
         fallback
     }
 
+    /// The certified maximum and minimum of the ratio grid in `self.ratio` of mesh `m`:
+    /// ([max, min], θ of the max, whether more than [`CANDIDATE_LIMIT`] grid points lie within
+    /// the band h²/8 B₂ of a grid extremum).
+    ///
+    /// Every grid cell [θ_l − h/2, θ_l + h/2] that may hold a value beyond the best refined one
+    /// is refined: the cell of the grid extremum first, then any other whose bound — the smaller
+    /// of the band bound R(θ_l) + B₂h²/8 and the interval bounds of its two halves — exceeds it.
+    fn star_extrema(&mut self, m: usize, stars: f64, b2: f64, h: f64) -> ([f64; 2], f64, bool) {
+        let r = &self.ratio;
+        let (mut gmax, mut gmin, mut lmax, mut lmin) = (r[0], r[0], 0, 0);
+        for (l, &x) in r.iter().enumerate().skip(1) {
+            if x > gmax {
+                (gmax, lmax) = (x, l);
+            }
+            if x < gmin {
+                (gmin, lmin) = (x, l);
+            }
+        }
+        // without harmonics every R_i is constant in θ: the grid value is exact
+        if self.harmonics.is_empty() {
+            return ([gmax, gmin], 0.0, false);
+        }
+        let cell = Cell {
+            ratio: r,
+            fc: &self.coef[m * self.nc..(m + 1) * self.nc],
+            sum: &self.sum,
+            stars,
+            h,
+            c: 0.5 * b2 * h * h,
+        };
+        let refiner = &mut self.refiner;
+        let mut ext = [(1.0, gmax, lmax), (-1.0, -gmin, lmin)].map(|(sign, g, l)| {
+            let (v, t) = cell.refine(refiner, l, sign);
+            if g > v {
+                (g, l as f64 * h)
+            } else {
+                (v, t)
+            }
+        });
+        let band = 0.25 * cell.c;
+        // a few ulp of slack for the rounding of the grid values
+        let slack = 4.0 * f64::EPSILON * gmax.abs().max(gmin.abs());
+        let (hi, lo) = (gmax - band - slack, gmin + band + slack);
+        let mut count = [0, 0];
+        for (l, &x) in r.iter().enumerate() {
+            if x < hi && x > lo {
+                continue;
+            }
+            for (k, (sign, g, lg)) in [(1.0, gmax, lmax), (-1.0, -gmin, lmin)].into_iter().enumerate() {
+                let v = sign * x;
+                if v < g - band - slack {
+                    continue;
+                }
+                count[k] += usize::from(v >= g - band);
+                let best = ext[k].0;
+                if l == lg || v + band + slack <= best || cell.bound(l, sign) + slack <= best {
+                    continue;
+                }
+                let (val, t) = cell.refine(refiner, l, sign);
+                if val > best {
+                    ext[k] = (val, t);
+                }
+            }
+        }
+        ([ext[0].0, -ext[1].0], ext[0].1, count[0] > CANDIDATE_LIMIT || count[1] > CANDIDATE_LIMIT)
+    }
+
     /// Grid minimum of F_m/F̄_m over all meshes, and whether the certified lower bound of some
     /// F_m reaches zero (possible contact loss, §2.7).
     fn min_force(&self, h: f64) -> (f64, bool) {
-        let (nt, nc) = (self.nt, self.nc);
+        let nt = self.nt;
         let mut ratio = f64::INFINITY;
         let mut loss = false;
         for (m, &fbar) in self.map.mean_force_n.iter().enumerate() {
             let g = &self.grid[m * nt..(m + 1) * nt];
-            let gmin = g.iter().copied().fold(f64::INFINITY, f64::min);
-            let f = Trig { c: &self.coef[m * nc..(m + 1) * nc], n: &self.harmonics };
-            loss |= gmin - force_min_slack(f, h) <= 0.0;
+            let gmin = g.iter().fold(f64::INFINITY, |a, &x| if x < a { x } else { a });
+            loss |= gmin - force_min_slack(self.sums[m][2], h) <= 0.0;
             ratio = ratio.min(gmin / fbar);
         }
         (ratio, loss)

@@ -209,7 +209,7 @@ impl Distribution {
     /// scalar, x = 1).
     pub fn unit_draw(self, u: UniformPair, vector: bool) -> (f64, f64) {
         let radial = |r: f64| {
-            let (s, c) = (TAU * u.u2).sin_cos();
+            let (s, c) = super::trig::sin_cos_turns(u.u2);
             (r * c, r * s)
         };
         match self {
