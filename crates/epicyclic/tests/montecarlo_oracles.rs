@@ -106,6 +106,37 @@ fn mc4_fixed_6um_distribution() {
     assert!(st.max < wc);
 }
 
+/// MC4b, the large sample of the fixed-6 µm setting (seed 777, n = 1e6): the spec prints six
+/// decimals from the same RNG layout, so each statistic must match to 5e-7 (half a unit of the
+/// last printed digit), P99.9 included. Expensive (10⁶ samples, about 10 s of CPU), so ignored
+/// in CI; run it with
+/// `cargo test --release -p epicyclic --test montecarlo_oracles mc4b -- --ignored`.
+#[test]
+#[ignore]
+fn mc4b_fixed_6um_large_sample() {
+    let mc = study(&paper(), FIXED_6UM.replace("seed = 2026", "seed = 777").as_str());
+    assert_eq!(mc.seed(), 777);
+    let rec = mc.run_in_memory(1_000_000);
+    let s = summarise(&mc, &rec);
+    let st = &s.stages[0];
+    let mut v = lsc(&mc, &rec, 0);
+    v.sort_by(f64::total_cmp);
+    let expected = [
+        ("mean", st.mean, 1.274459),
+        ("std", st.std, 0.067340),
+        ("P50", st.p50, 1.273782),
+        ("P90", st.p90, 1.361260),
+        ("P95", st.p95, 1.387173),
+        ("P99", st.p99, 1.436133),
+        ("P99.9", quantile_sorted(&v, 0.999), 1.489791),
+    ];
+    for (what, value, spec) in expected {
+        assert!((value - spec).abs() < 5e-7, "{what}: {value:.7} against {spec}");
+    }
+    // the spec's standard error of the mean, 0.000067 = std/√n
+    assert!((st.sem - 0.000067).abs() < 5e-7, "sem {}", st.sem);
+}
+
 /// MC5: as MC4 with A_p2i ≡ A_p1i (star_axis), same RNG layout; 6-decimal match.
 #[test]
 fn mc5_star_axis_correlation() {
