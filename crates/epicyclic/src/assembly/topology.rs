@@ -406,7 +406,7 @@ impl<'a> Builder<'a> {
             for (k, st) in set.steps.iter().enumerate() {
                 for sm in &st.meshes {
                     let group = stages.len();
-                    let sense = self.load_sense(sm);
+                    let sense = self.topo.load_sense(sm.gear);
                     let first = meshes.len();
                     for i in 0..set.angles_rad.len() {
                         meshes.push(self.mesh(s, set, k, sm, i, group, sense));
@@ -423,15 +423,6 @@ impl<'a> Builder<'a> {
             }
         }
         (meshes, stages)
-    }
-
-    /// ς = sign of the ideal torque on the group's central gear (+1 when no torque is applied).
-    fn load_sense(&self, sm: &StepMesh) -> f64 {
-        if self.topo.kinematics.ideal_torque_nm[sm.gear] < 0.0 {
-            -1.0
-        } else {
-            1.0
-        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -476,7 +467,6 @@ impl<'a> Builder<'a> {
             _ => 0.0,
         };
         let teeth = h.teeth.map_or(0.0, f64::from);
-        let rel = self.rotor_ratio(self.rotors.member(sm.gear));
         Mesh {
             name: format!("{}–{} planet {}", h.name, st.name, i + 1),
             stage: group,
@@ -490,7 +480,8 @@ impl<'a> Builder<'a> {
             variation: StiffnessVariation {
                 model: sm.stiffness_model,
                 rotor: self.rotors.member(sm.gear),
-                teeth_factor: if rel < 0.0 { -teeth } else { teeth },
+                // s_h z_h of PLANETARY §9.1, the spin relative to the carrier
+                teeth_factor: topo.relative_spin(sm.gear, s) * teeth,
                 star_angle_rad: psi,
                 phase_offset: sm.phase_offset,
                 contact_ratio: sm.contact_ratio,

@@ -10,6 +10,7 @@
 mod involute;
 mod mass;
 mod mesh;
+pub mod phasing;
 
 pub use involute::{involute, involute_roll_length};
 pub use mass::{annulus_mass_properties, MassProperties};

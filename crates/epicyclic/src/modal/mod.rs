@@ -53,12 +53,14 @@ mod classify;
 mod damped;
 mod gyroscopic;
 mod resonance;
+mod selection;
 mod undamped;
 
 pub use classify::{classify, group_by_frequency};
 pub use damped::DampedEigenvalue;
 pub use gyroscopic::{train_modes, TrainMode, TrainModeClass, TrainModes, Whirl};
 pub use resonance::{train_excitations, Crossing, Excitation, ExcitationKind, ResonanceMap};
+pub use selection::{mesh_harmonic_selection, GroupSelection, HarmonicSelection};
 pub use undamped::{undamped_modes, UndampedModes};
 
 use crate::assembly::System;

@@ -8,8 +8,10 @@
 //! [`Topology`] ([`lower_star`](crate::model::lower_star)): carrier held rigid in all DOFs,
 //! compound planets on a coupling, bearings to the held carrier (§1.6, oracle P1).
 
+mod phasing;
 mod presets;
 mod spec;
+mod stiffness;
 mod validate;
 
 pub use presets::{topology_preset, TOPOLOGY_PRESETS};
@@ -230,6 +232,27 @@ impl Topology {
     /// The carrier speed Ω_c of planet set `s` [rad/s].
     pub fn carrier_speed_rad_per_s(&self, s: usize) -> f64 {
         self.kinematics.member_ratio[self.planet_sets[s].carrier] * self.input_speed_rad_per_s
+    }
+
+    /// Load sense ς of the mesh group of central gear `gear` (§3.2): the sign of its ideal
+    /// torque, +1 when it carries none.
+    pub fn load_sense(&self, gear: usize) -> f64 {
+        if self.kinematics.ideal_torque_nm[gear] < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+
+    /// Spin s_h = sgn(Ω_h − Ω_c) of member `member` relative to the carrier of planet set `s`
+    /// per unit reference speed (§9.1); +1 when it does not turn relative to the carrier.
+    pub fn relative_spin(&self, member: usize, s: usize) -> f64 {
+        let r = &self.kinematics.member_ratio;
+        if r[member] - r[self.planet_sets[s].carrier] < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
     }
 
     /// The same train with the reference member turning at `speed` [rad/s] (for speed maps).

@@ -35,7 +35,15 @@ fn member(name: &str, kind: MemberKind, mass_kg: f64, mu: f64, support: f64) -> 
 }
 
 fn mesh(gear: &str, pressure_angle_deg: Option<f64>) -> MeshSpec {
-    MeshSpec { gear: gear.into(), stiffness_n_per_m: 5e8, damping_ns_per_m: 0.0, pressure_angle_deg }
+    MeshSpec {
+        gear: gear.into(),
+        stiffness_n_per_m: 5e8,
+        damping_ns_per_m: 0.0,
+        pressure_angle_deg,
+        stiffness_model: StiffnessModel::Constant,
+        face_width_mm: None,
+        mesh_phase_offset: 0.0,
+    }
 }
 
 /// §10.1: the published example's physical parameters (base diameters 77.4 / 275.0 / 100.3 mm,

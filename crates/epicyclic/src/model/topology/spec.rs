@@ -3,6 +3,7 @@
 //! included (`planet_set[0].count=4`, `member[2].support.radial_n_per_m=0`).
 
 use super::MemberKind;
+use crate::mesh::StiffnessModel;
 use serde::{Deserialize, Serialize};
 
 /// A general epicyclic train: central members and planet sets.
@@ -171,6 +172,26 @@ pub struct MeshSpec {
     /// otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_angle_deg: Option<f64>,
+    /// Shape of the mesh stiffness k(τ)/k̄ (MODEL.md §6.3–§6.4): `Constant` (the default),
+    /// `Rectangular` or `ContactLine`; a time-varying shape needs tooth data. Omitted while
+    /// constant.
+    #[serde(default, skip_serializing_if = "is_constant")]
+    pub stiffness_model: StiffnessModel,
+    /// Face width b [mm] (the `ContactLine` model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face_width_mm: Option<f64>,
+    /// Mesh phase offset τ_h0 of the group [cycles] (PLANETARY.md §9.1). The ring mesh of a
+    /// simple planet with tooth data takes its phase from the geometry (§9.3) and keeps 0 here.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub mesh_phase_offset: f64,
+}
+
+fn is_constant(m: &StiffnessModel) -> bool {
+    *m == StiffnessModel::Constant
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// Planet bearing (planet step ↔ pin), in the carrier frame.

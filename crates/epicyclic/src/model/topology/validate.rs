@@ -5,6 +5,7 @@
 //! centre distance against the pin radius, the assembly condition and planet overlap. Lumped data
 //! (base radii and pressure angles given directly, as `lin-parker-1999`) skip them (B11).
 
+use super::stiffness::ToothMesh;
 use super::*;
 use crate::model::kinematics::{self, KinematicsError, MemberKin, MeshKin};
 use crate::model::ModelError;
@@ -39,17 +40,17 @@ fn nonneg(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
 
 /// Tooth data of a gear (standard rack, zero shift): module, pressure and helix angles [SI].
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Rack {
-    module_m: f64,
-    alpha_n: f64,
-    beta: f64,
+pub(super) struct Rack {
+    pub(super) module_m: f64,
+    pub(super) alpha_n: f64,
+    pub(super) beta: f64,
 }
 
 impl Rack {
-    fn alpha_t(&self) -> f64 {
+    pub(super) fn alpha_t(&self) -> f64 {
         (self.alpha_n.tan() / self.beta.cos()).atan()
     }
-    fn pitch_radius(&self, z: u32) -> f64 {
+    pub(super) fn pitch_radius(&self, z: u32) -> f64 {
         f64::from(z) * self.module_m / self.beta.cos() / 2.0
     }
     fn base_helix(&self) -> f64 {
@@ -94,6 +95,7 @@ impl TopologySpec {
                 "one planet set (several carriers are not supported yet)",
             ));
         }
+        let racks: Vec<Option<Rack>> = centrals.iter().map(|c| c.rack).collect();
         let members: Vec<Member> = centrals.into_iter().map(|c| c.member).collect();
         let kinematics = solve_kinematics(&members, &sets, speed)?;
         let mut warnings = Vec::new();
@@ -104,7 +106,7 @@ impl TopologySpec {
                 kinematics.mobility
             ));
         }
-        Ok(Topology {
+        let mut topo = Topology {
             members,
             planet_sets: sets,
             axial: !self.planar,
@@ -115,7 +117,9 @@ impl TopologySpec {
             torque_ramp_s: None,
             kinematics,
             warnings,
-        })
+        };
+        super::phasing::apply_sun_ring_phase(&mut topo, &racks)?;
+        Ok(topo)
     }
 }
 
@@ -460,6 +464,14 @@ fn step(
         // in the assembly, so store the hand times the mesh-kind sign here.
         let axial_sign = if internal { -hand } else { hand };
         let extra: Vec<f64> = (0..n).map(|i| 0.5 * thickness[i] * alpha.cos() * beta_b.cos()).collect();
+        let teeth = ToothMesh {
+            rack,
+            gear_teeth: centrals[gear].member.teeth,
+            planet_teeth: st.teeth,
+            internal,
+            centre_distance_m: set.pin_radius,
+        };
+        let shape = super::stiffness::shape(&mp, m, &teeth)?;
         meshes.push(StepMesh {
             gear,
             stiffness_n_per_m: pos(&format!("{mp}.stiffness_n_per_m"), m.stiffness_n_per_m, "N/m")?,
@@ -470,12 +482,12 @@ fn step(
             axial_sign,
             extra_error_m: extra,
             law: crate::mesh::MeshLaw::Linear,
-            stiffness_model: StiffnessModel::Constant,
-            contact_ratio: 0.0,
-            base_pitch_m: 0.0,
-            face_width_m: 0.0,
+            stiffness_model: shape.model,
+            contact_ratio: shape.contact_ratio,
+            base_pitch_m: shape.base_pitch_m,
+            face_width_m: shape.face_width_m,
             base_helix_rad: beta_b,
-            phase_offset: 0.0,
+            phase_offset: shape.phase_offset,
         });
     }
     let (base_radius_m, tip) = match (st.teeth, st.base_radius_mm, racks[0]) {
