@@ -9,7 +9,7 @@ use crate::output::{ensure_dir, print_stdout, write_time_series};
 use crate::plot::{Axis, LineChart, Series};
 use anyhow::{Context, Result};
 use epicyclic::assembly::{assemble_topology, System};
-use epicyclic::modal::{train_modes, TrainModeClass, TrainModes};
+use epicyclic::modal::{mesh_harmonic_selection, train_modes, GroupSelection, TrainModeClass, TrainModes};
 use epicyclic::model::topology::MemberKind;
 use epicyclic::model::{Topology, TopologySpec};
 use epicyclic::{PlanetaryRun, RunOptions};
@@ -150,7 +150,14 @@ struct ModesReport {
     rigid_body_modes: usize,
     classes: Vec<ClassRow>,
     modes: Vec<ModeRow>,
+    /// PLANETARY §9.4: which mode class each mesh harmonic of each toothed group excites
+    /// (absent for lumped meshes, which have no mesh cycle).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    mesh_harmonics: Vec<GroupSelection>,
 }
+
+/// Mesh harmonics l = 1..=this in the selection report.
+const SELECTION_HARMONICS: u32 = 5;
 
 fn modes_report(label: String, system: &System, m: &TrainModes, count: usize) -> ModesReport {
     let mut classes: Vec<ClassRow> = Vec::new();
@@ -183,7 +190,22 @@ fn modes_report(label: String, system: &System, m: &TrainModes, count: usize) ->
                 whirl: x.whirl,
             })
             .collect(),
+        mesh_harmonics: mesh_harmonic_selection(system, SELECTION_HARMONICS),
     }
+}
+
+/// The selection report as text lines: one per group, the class of each harmonic.
+fn selection_table(groups: &[GroupSelection]) -> String {
+    let mut s = String::new();
+    if !groups.is_empty() {
+        s += "  mesh harmonics excite (PLANETARY §9.4):\n";
+    }
+    for g in groups {
+        let row: Vec<String> =
+            g.harmonics.iter().map(|h| format!("{}× {}", h.harmonic, h.class.label())).collect();
+        s += &format!("    {:<12} {}\n", g.group, row.join(", "));
+    }
+    s
 }
 
 /// The Campbell request MIN:MAX:COUNT [r/min of the input, or of the carrier without input].
@@ -238,6 +260,7 @@ pub fn modes(model: &ModelArgs, spec: &TopologySpec, opts: &crate::modes::ModesO
             class.trim_matches('"')
         );
     }
+    s += &selection_table(&report.mesh_harmonics);
     print_stdout(&s)
 }
 
@@ -249,7 +272,7 @@ struct Line {
 
 /// §6.3 (rotation of each body relative to the carrier, the housing at −Ω_c) and §9.4 (mesh
 /// harmonics l ω_m, ω_m = z_h |Ω_h − Ω_c|) per unit reference speed.
-fn excitation_lines(topo: &Topology) -> Vec<Line> {
+fn excitation_lines(topo: &Topology, selection: &[GroupSelection]) -> Vec<Line> {
     let k = &topo.kinematics;
     let set = &topo.planet_sets[0];
     let c = k.member_ratio[set.carrier];
@@ -263,9 +286,14 @@ fn excitation_lines(topo: &Topology) -> Vec<Line> {
             out.push(Line { name: format!("{} 1×", m.name), order: rel });
         }
         if let Some(z) = m.teeth {
-            for l in 1..=3 {
+            // the class each harmonic excites (§9.4), from the group of this gear
+            let group = selection.iter().find(|g| g.group.starts_with(&format!("{}–", m.name)));
+            for l in 1..=SELECTION_HARMONICS {
+                let class = group
+                    .and_then(|g| g.harmonics.iter().find(|h| h.harmonic == l))
+                    .map_or(String::new(), |h| format!(" ({})", h.class.label()));
                 out.push(Line {
-                    name: format!("mesh {} {l}×", m.name),
+                    name: format!("mesh {} {l}×{class}", m.name),
                     order: f64::from(l) * f64::from(z) * rel,
                 });
             }
@@ -307,7 +335,8 @@ fn campbell(
         csv.push('\n');
     }
     std::fs::write(dir.join("campbell.csv"), &csv).context("writing campbell.csv")?;
-    let lines = excitation_lines(topo);
+    let lines =
+        excitation_lines(topo, &mesh_harmonic_selection(&assemble_topology(topo), SELECTION_HARMONICS));
     let mut lcsv = String::from("excitation,order_hz_per_rpm\n");
     for l in &lines {
         lcsv += &format!("{},{}\n", l.name, l.order / 60.0);

@@ -20,7 +20,9 @@ pub struct HarmonicSelection {
     pub harmonic: u32,
     /// The mode class it excites.
     pub class: ExcitedClass,
-    /// |v_l| on central u, z relative to the incoherent sum (Σ_n |g_n|² on those DOFs)^{1/2}.
+    /// |v_l| on central u, z relative to its largest possible value, the in-phase sum
+    /// (N Σ_n |g_n|² on those DOFs)^{1/2}: 1 when every planet's mesh acts in phase there, 0
+    /// when they cancel.
     pub rotational_share: f64,
     /// The same on central x, y.
     pub translational_share: f64,
@@ -83,7 +85,8 @@ fn central_dofs(system: &System) -> (Vec<usize>, Vec<usize>) {
     (rot, trans)
 }
 
-/// |Σ_n e^{2πilτ_n} g_n| on `dofs` over (Σ_n |g_n|² on `dofs`)^{1/2}; 0 when the g_n have none.
+/// |Σ_n e^{2πilτ_n} g_n| on `dofs` over (N Σ_n |g_n|² on `dofs`)^{1/2} (≤ 1 by Cauchy–Schwarz); 0
+/// when the g_n have none.
 fn content(system: &System, meshes: &[usize], phases: &[f64], l: u32, dofs: &[usize]) -> f64 {
     let (mut coherent, mut incoherent) = (0.0, 0.0);
     for &d in dofs {
@@ -100,6 +103,6 @@ fn content(system: &System, meshes: &[usize], phases: &[f64], l: u32, dofs: &[us
     if incoherent == 0.0 {
         0.0
     } else {
-        (coherent / incoherent).sqrt()
+        (coherent / (meshes.len() as f64 * incoherent)).sqrt()
     }
 }
