@@ -40,6 +40,7 @@ fn mesh(gear: &str, pressure_angle_deg: Option<f64>) -> MeshSpec {
         stiffness_n_per_m: 5e8,
         damping_ns_per_m: 0.0,
         pressure_angle_deg,
+        base_helix_angle_deg: None,
         stiffness_model: StiffnessModel::Constant,
         face_width_mm: None,
         mesh_phase_offset: 0.0,

@@ -172,6 +172,10 @@ pub struct MeshSpec {
     /// otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_angle_deg: Option<f64>,
+    /// Base helix angle β_b [deg] of a lumped mesh (0 = spur; computed from tooth data
+    /// otherwise). The hand of the step gives the axial sign.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_helix_angle_deg: Option<f64>,
     /// Shape of the mesh stiffness k(τ)/k̄ (MODEL.md §6.3–§6.4): `Constant` (the default),
     /// `Rectangular` or `ContactLine`; a time-varying shape needs tooth data. Omitted while
     /// constant.

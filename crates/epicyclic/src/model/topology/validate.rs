@@ -457,7 +457,7 @@ fn step(
                 ))
             }
         };
-        let beta_b = rack.map_or(0.0, |r| r.base_helix());
+        let beta_b = base_helix(&mp, rack, m.base_helix_angle_deg)?;
         let hand = if st.hand == Hand::Right { 1.0 } else { -1.0 };
         let internal = centrals[gear].member.kind == MemberKind::InternalGear;
         // χ = h sgn(g[u_q]): the planet's u entry is +ς c_b (sun) or −ς c_b (ring); ς is applied
@@ -536,6 +536,27 @@ fn step(
         planets,
         meshes,
     })
+}
+
+/// β_b of a mesh: from the rack with tooth data, as given (default 0) for a lumped mesh.
+fn base_helix(path: &str, rack: Option<Rack>, lumped_deg: Option<f64>) -> Result<f64, ModelError> {
+    match (rack, lumped_deg) {
+        (Some(r), None) => Ok(r.base_helix()),
+        (None, None) => Ok(0.0),
+        (None, Some(b)) => {
+            let field = format!("{path}.base_helix_angle_deg");
+            let v = nonneg(&field, b, "deg")?;
+            if v >= 90.0 {
+                return Err(invalid(field, format!("{b}°"), "an angle in [0°, 90°)"));
+            }
+            Ok(v.to_radians())
+        }
+        (Some(_), Some(b)) => Err(invalid(
+            format!("{path}.base_helix_angle_deg"),
+            format!("{b}°"),
+            "no base helix angle when the gear has tooth data (it follows from the rack)",
+        )),
+    }
 }
 
 fn joint(path: &str, p: &PlanetSetSpec, steps: &[PlanetStep]) -> Result<Joint, ModelError> {
