@@ -23,7 +23,8 @@ pub fn cycle_fraction(x: f64) -> f64 {
 
 /// Cycle offset of the mesh of a central gear with `teeth` teeth and relative spin
 /// `spin = s_h = ±1` at a planet at ψ [rad], at t = 0 (all Θ = 0), with the group offset τ_h0
-/// (§9.1): `frac(−s_h z_h ψ/2π + τ_h0)`. Planets lag planet 1 (ψ = 0) by this many cycles (§9.2).
+/// (§9.1): `frac(−s_h z_h ψ/2π + τ_h0)`; with τ_h0 = 0 the planet at ψ lags one at ψ = 0 by
+/// `frac(s_h z_h ψ/2π)` cycles (§9.2).
 pub fn mesh_offset(spin: f64, teeth: u32, psi_rad: f64, tau0: f64) -> f64 {
     cycle_fraction(-spin * f64::from(teeth) * psi_rad / TAU + tau0)
 }
