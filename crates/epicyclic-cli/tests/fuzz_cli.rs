@@ -84,43 +84,95 @@ fn check(args: &[String]) -> Result<Option<i32>, String> {
     }
 }
 
-// 140 generated inputs, 20 per subcommand (run, simulate, sweep, modes, export-system,
-// show-model, verify); verify only on steady presets, which it compares quasi-statically.
-#[test]
-fn every_subcommand_survives_generated_inputs() {
+/// The newer subcommands, kept short: `mc` on the class-5 tolerance file with 20 samples, and
+/// `stiffness` of the model's meshes.
+fn newer_command(k: usize) -> Vec<String> {
+    let tolerances = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/tolerances-class5.toml");
+    let args: &[&str] = match k % 2 {
+        0 => &["mc", "--tolerances", tolerances, "--samples", "20", "--threads", "1"],
+        _ => &["stiffness"],
+    };
+    args.iter().map(|s| s.to_string()).collect()
+}
+
+/// Appends the model arguments of `input` to `args` (a model file written in `dir`, or a preset
+/// and its `--set` list); `verify` gets a steady star preset, which it compares quasi-statically.
+fn push_model(dir: &std::path::Path, k: usize, verify: bool, input: &Input, args: &mut Vec<String>) {
+    let (text, preset, sets) = match input {
+        Input::Text(t) | Input::TopologyText(t) => (Some(t), None, &[][..]),
+        Input::Sets { preset, sets } | Input::TopologySets { preset, sets } => {
+            (None, Some(*preset), &sets[..])
+        }
+    };
+    if let Some(text) = text {
+        let path = dir.join(format!("{k}.toml"));
+        std::fs::write(&path, text).expect("write");
+        args.push(path.to_str().expect("path").to_string());
+    }
+    if let Some(preset) = preset {
+        let steady = matches!(preset, "paper" | "symmetric20" | "paper-compat");
+        let preset = if verify && !steady && matches!(input, Input::Sets { .. }) { "paper" } else { preset };
+        args.extend(["--preset".to_string(), preset.to_string()]);
+    }
+    for s in sets {
+        args.extend(["--set".to_string(), s.clone()]);
+    }
+}
+
+/// Runs `cases` generated inputs from `seed` through the subcommands; with `newer`, one in nine
+/// is `mc` or `stiffness` and one in four a planetary model (topology form) for any subcommand
+/// (run and modes solve it; the others must refuse it with exit 2). Returns the exit-code counts
+/// 0/1/2, panicking with every finding.
+fn cli_fuzz(seed: u64, cases: usize, newer: bool) -> [usize; 3] {
     let dir = scratch_dir("epicyclic-fuzz-cli-");
-    let mut generator = Generator::new(7);
+    let mut generator = Generator::new(seed);
+    let mut planetary = Generator::planetary(seed);
     let mut findings = Vec::new();
     let mut codes = [0usize; 3];
-    for k in 0..140 {
+    for k in 0..cases {
         let out = dir.path().join(k.to_string());
-        let mut args = command(k, &out);
-        let input = generator.next_input();
-        match &input {
-            Input::Text(text) => {
-                let path = dir.path().join(format!("{k}.toml"));
-                std::fs::write(&path, text).expect("write");
-                args.push(path.to_str().expect("path").to_string());
-            }
-            Input::Sets { preset, sets } => {
-                let steady = matches!(*preset, "paper" | "symmetric20" | "paper-compat");
-                let preset = if k % 7 == 6 && !steady { "paper" } else { preset };
-                args.extend(["--preset".to_string(), preset.to_string()]);
-                for s in sets {
-                    args.extend(["--set".to_string(), s.clone()]);
-                }
-            }
-        }
+        let (mut args, verify) = match newer && k % 9 >= 7 {
+            true => (newer_command(k), false),
+            false => (command(k, &out), k % 7 == 6),
+        };
+        let input = if newer && k % 4 == 3 { planetary.next_input() } else { generator.next_input() };
+        push_model(dir.path(), k, verify, &input, &mut args);
         // a process argument cannot hold a NUL byte
         let args: Vec<String> = args.into_iter().map(|a| a.replace('\0', "")).collect();
         match check(&args) {
             Ok(code) => codes[code.unwrap_or(1) as usize] += 1,
             Err(f) => findings.push(format!("{args:?}: {f}")),
         }
+        if newer && k % 500 == 499 {
+            eprintln!("{} inputs, exit codes 0/1/2: {codes:?}, {} findings", k + 1, findings.len());
+        }
     }
-    eprintln!("exit codes 0/1/2: {codes:?}");
     assert!(findings.is_empty(), "{}", findings.join("\n"));
+    codes
+}
+
+// 140 generated inputs, 20 per subcommand (run, simulate, sweep, modes, export-system,
+// show-model, verify); verify only on steady presets, which it compares quasi-statically.
+#[test]
+fn every_subcommand_survives_generated_inputs() {
+    let codes = cli_fuzz(7, 140, false);
+    eprintln!("exit codes 0/1/2: {codes:?}");
     assert!(codes[0] > 5 && codes[2] > 50, "{codes:?}");
+}
+
+/// The CLI share of the fuzz campaign (bench/fuzz_campaign.sh): FUZZ_CASES inputs (2 000 by
+/// default) from FUZZ_SEED over every subcommand, `mc` and `stiffness` included, one in four a
+/// planetary model (`--preset lin-parker-1999` / `demo-30-30-90` or a `[[member]]` file).
+#[test]
+#[ignore = "CLI fuzz campaign (minutes): FUZZ_CASES=2000 cargo test --release -p epicyclic-cli --test fuzz_cli cli_campaign -- --ignored --nocapture"]
+fn cli_campaign() {
+    let env =
+        |name: &str, default: u64| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
+    let cases = env("FUZZ_CASES", 2000) as usize;
+    let start = Instant::now();
+    let codes = cli_fuzz(env("FUZZ_SEED", 2026), cases, true);
+    eprintln!("{cases} CLI inputs in {:.1} s, exit codes 0/1/2: {codes:?}", start.elapsed().as_secs_f64());
+    assert!(codes[0] > cases / 50 && codes[2] > cases / 3, "{codes:?}");
 }
 
 // What the CLI fuzzing flagged: `run` on a nonlinear model is a request the model cannot meet

@@ -4,7 +4,7 @@
 //! test and the CLI's subcommand fuzz test.
 #![allow(dead_code)]
 
-use epicyclic::model::preset;
+use epicyclic::model::{preset, topology_preset};
 
 /// SplitMix64: a tiny, well-mixed deterministic generator (Steele, Lea & Flood 2014).
 pub struct Rng(u64);
@@ -42,6 +42,10 @@ pub enum Input {
     Text(String),
     /// A preset and `PATH=VALUE` overrides.
     Sets { preset: &'static str, sets: Vec<String> },
+    /// A whole planetary model file (the topology form, `[[member]]` tables).
+    TopologyText(String),
+    /// A planetary preset and `PATH=VALUE` overrides.
+    TopologySets { preset: &'static str, sets: Vec<String> },
 }
 
 /// Every leaf path of the resolved paper model (`stage1.face_width_mm`, `errors.ring.runout_um`…),
@@ -55,6 +59,20 @@ pub fn leaf_paths() -> Vec<(String, String)> {
     out
 }
 
+/// Every leaf path of the demo planetary model (`member[0].mass_kg`,
+/// `planet_set[0].steps[0].meshes[1].stiffness_n_per_m`…), with its TOML value as text.
+pub fn topology_leaf_paths() -> Vec<(String, String)> {
+    let table: toml::Table = toml::from_str(&topology_base()).expect("reparse");
+    let mut out = Vec::new();
+    walk("", &toml::Value::Table(table), &mut out);
+    out
+}
+
+/// The demo planetary model as TOML.
+fn topology_base() -> String {
+    topology_preset("demo-30-30-90").expect("preset").and_then(|s| s.to_toml_string()).expect("toml")
+}
+
 fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<(String, String)>) {
     match v {
         toml::Value::Table(t) => {
@@ -63,11 +81,41 @@ fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<(String, String)>) {
                 walk(&p, v, out);
             }
         }
+        // arrays of tables ([[member]]) are walked element by element, `name[i]`
+        toml::Value::Array(a) if a.first().is_some_and(|v| v.is_table()) => {
+            for (i, v) in a.iter().enumerate() {
+                walk(&format!("{prefix}[{i}]"), v, out);
+            }
+        }
         other => out.push((prefix.to_string(), other.to_string())),
     }
 }
 
 const PRESETS: [&str; 5] = ["paper", "symmetric20", "paper-compat", "adams-verification", "adams-paper"];
+
+/// The planetary presets the topology inputs start from.
+pub const TOPOLOGY_PRESETS: [&str; 2] = ["lin-parker-1999", "demo-30-30-90"];
+
+/// Which model form a generator mutates: its list-valued fields and its count field.
+struct Form {
+    lists: &'static [&'static str],
+    count: &'static str,
+}
+
+const STAR_FORM: Form = Form {
+    lists: &["star_angles_deg", "errors.small_star.eccentricity_um", "stage1.extra_error_um"],
+    count: "stars",
+};
+
+const TOPOLOGY_FORM: Form = Form {
+    lists: &[
+        "planet_set[0].angles_deg",
+        "planet_set[0].pin_errors_um",
+        "planet_set[0].planet_errors",
+        "member",
+    ],
+    count: "planet_set[0].count",
+};
 
 /// Extreme and ill-typed values, as TOML text.
 const VALUES: &[&str] = &[
@@ -144,18 +192,14 @@ fn unicode_key(rng: &mut Rng) -> String {
 }
 
 /// One mutation as a `PATH=VALUE` assignment.
-fn assignment(rng: &mut Rng, leaves: &[(String, String)]) -> String {
+fn assignment(rng: &mut Rng, leaves: &[(String, String)], form: &Form) -> String {
     let (path, value) = rng.pick(leaves);
     match rng.below(10) {
         0..=3 => format!("{path}={}", rng.pick(VALUES)),
         4 | 5 => format!("{path}={}", scaled(rng, value)),
-        6 => format!(
-            "{}={}",
-            rng.pick(&["star_angles_deg", "errors.small_star.eccentricity_um", "stage1.extra_error_um"]),
-            huge_array(rng)
-        ),
+        6 => format!("{}={}", rng.pick(form.lists), huge_array(rng)),
         7 => format!("{}={}", unicode_key(rng), rng.pick(VALUES)),
-        8 => format!("stars={}", rng.below(70)),
+        8 => format!("{}={}", form.count, rng.below(70)),
         _ => match rng.below(4) {
             0 => format!("{path}[{}]={}", rng.below(5), rng.pick(VALUES)),
             1 => path.to_string(),
@@ -194,24 +238,38 @@ pub struct Generator {
     rng: Rng,
     leaves: Vec<(String, String)>,
     base: String,
+    topology: bool,
 }
 
 impl Generator {
-    /// A generator seeded with `seed`.
+    /// A generator of star-train inputs seeded with `seed`.
     pub fn new(seed: u64) -> Self {
         let base =
             preset("paper").and_then(|s| s.resolved()).and_then(|s| s.to_toml_string()).expect("paper");
-        Self { rng: Rng::new(seed), leaves: leaf_paths(), base }
+        Self { rng: Rng::new(seed), leaves: leaf_paths(), base, topology: false }
+    }
+
+    /// A generator of planetary (topology form) inputs seeded with `seed`: the planetary presets
+    /// with mutated fields, and the demo model's `[[member]]` file truncated or mutated.
+    pub fn planetary(seed: u64) -> Self {
+        Self { rng: Rng::new(seed), leaves: topology_leaf_paths(), base: topology_base(), topology: true }
     }
 
     /// The next input: three in four are `--set` lists of one to three mutations on a preset.
     pub fn next_input(&mut self) -> Input {
+        let form = if self.topology { &TOPOLOGY_FORM } else { &STAR_FORM };
         if self.rng.below(4) == 0 {
-            return Input::Text(text(&mut self.rng, &self.base));
+            let t = text(&mut self.rng, &self.base);
+            return if self.topology { Input::TopologyText(t) } else { Input::Text(t) };
         }
-        let preset = *self.rng.pick(&PRESETS);
+        let presets: &[&'static str] = if self.topology { &TOPOLOGY_PRESETS } else { &PRESETS };
+        let preset = *self.rng.pick(presets);
         let count = 1 + self.rng.below(3);
-        let sets = (0..count).map(|_| assignment(&mut self.rng, &self.leaves)).collect();
-        Input::Sets { preset, sets }
+        let sets = (0..count).map(|_| assignment(&mut self.rng, &self.leaves, form)).collect();
+        if self.topology {
+            Input::TopologySets { preset, sets }
+        } else {
+            Input::Sets { preset, sets }
+        }
     }
 }

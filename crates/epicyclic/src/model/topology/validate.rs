@@ -7,6 +7,7 @@
 
 use super::*;
 use crate::model::kinematics::{self, KinematicsError, MemberKin, MeshKin};
+use crate::model::number::human_number;
 use crate::model::ModelError;
 use std::f64::consts::{PI, TAU};
 
@@ -25,8 +26,16 @@ fn invalid(
 fn bounded(path: &str, v: f64, unit: &str, lo: f64, inclusive: bool) -> Result<f64, ModelError> {
     let ok = v.is_finite() && (v > lo || (inclusive && v == lo));
     let rel = if inclusive { "≥" } else { ">" };
-    ok.then_some(v)
-        .ok_or_else(|| invalid(path, format!("{v} {unit}"), format!("must be a finite number {rel} {lo}")))
+    ok.then_some(v).ok_or_else(|| {
+        invalid(path, format!("{} {unit}", human_number(v)), format!("must be a finite number {rel} {lo}"))
+    })
+}
+
+/// `v` if finite (a signed quantity: a phase, a tooth error, a torque), else an error.
+fn finite(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
+    v.is_finite()
+        .then_some(v)
+        .ok_or_else(|| invalid(path, format!("{} {unit}", human_number(v)), "must be a finite number"))
 }
 
 fn pos(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
@@ -35,6 +44,30 @@ fn pos(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
 
 fn nonneg(path: &str, v: f64, unit: &str) -> Result<f64, ModelError> {
     bounded(path, v, unit, 0.0, true)
+}
+
+/// The carrier-frame terms (centrifugal m·Ω², gyroscopic 2·m·Ω) of the fastest body must be
+/// finite numbers: a finite speed whose square overflows is refused, naming the speed.
+fn check_inertia_terms(
+    rpm: f64,
+    speed: f64,
+    members: &[Member],
+    sets: &[PlanetSet],
+    kinematics: &kinematics::Kinematics,
+) -> Result<(), ModelError> {
+    let ratios = kinematics.member_ratio.iter().chain(&kinematics.planet_ratio);
+    let fastest = ratios.fold(1.0_f64, |a, r| a.max(r.abs())) * speed.abs();
+    let planets = sets.iter().flat_map(|s| &s.steps).flat_map(|st| &st.planets);
+    let inertia = members.iter().map(|m| m.mass_kg + m.torsional_mass_kg).sum::<f64>()
+        + planets.map(|p| p.mass_kg + p.torsional_mass_kg).sum::<f64>();
+    if (inertia * fastest * fastest).is_finite() {
+        return Ok(());
+    }
+    Err(invalid(
+        "operating.input_speed_rpm",
+        format!("{} r/min", human_number(rpm)),
+        "a speed whose centrifugal terms m·Ω² are finite numbers",
+    ))
 }
 
 /// Tooth data of a gear (standard rack, zero shift): module, pressure and helix angles [SI].
@@ -96,6 +129,7 @@ impl TopologySpec {
         }
         let members: Vec<Member> = centrals.into_iter().map(|c| c.member).collect();
         let kinematics = solve_kinematics(&members, &sets, speed)?;
+        check_inertia_terms(self.operating.input_speed_rpm, speed, &members, &sets, &kinematics)?;
         let mut warnings = Vec::new();
         let references = members.iter().filter(|m| m.reference.is_some() || m.held != Held::No).count();
         if references > kinematics.mobility {
@@ -196,13 +230,15 @@ fn central(i: usize, m: &MemberSpec) -> Result<Central, ModelError> {
     let e = &m.errors;
     let errors = BodyErrors {
         eccentricity_m: nonneg(&p("errors.eccentricity_um"), e.eccentricity_um, "µm")? * UM,
-        eccentricity_phase_rad: e.eccentricity_phase_deg.to_radians(),
+        eccentricity_phase_rad: finite(&p("errors.eccentricity_phase_deg"), e.eccentricity_phase_deg, "deg")?
+            .to_radians(),
         runout_m: nonneg(&p("errors.runout_um"), e.runout_um, "µm")? * UM,
-        runout_phase_rad: e.runout_phase_deg.to_radians(),
+        runout_phase_rad: finite(&p("errors.runout_phase_deg"), e.runout_phase_deg, "deg")?.to_radians(),
         installation_m: nonneg(&p("errors.installation_um"), e.installation_um, "µm")? * UM,
-        installation_phase_rad: e.installation_phase_deg.to_radians(),
-        base_pitch_m: e.base_pitch_um * UM,
-        profile_m: e.profile_um * UM,
+        installation_phase_rad: finite(&p("errors.installation_phase_deg"), e.installation_phase_deg, "deg")?
+            .to_radians(),
+        base_pitch_m: finite(&p("errors.base_pitch_um"), e.base_pitch_um, "µm")? * UM,
+        profile_m: finite(&p("errors.profile_um"), e.profile_um, "µm")? * UM,
     };
     let member = Member {
         name: m.name.clone(),
@@ -265,7 +301,7 @@ fn role(path: &str, r: &RoleSpec) -> Result<Role, ModelError> {
             let p = format!("{path}.{name}");
             match (e.torque_n_m, e.shaft_stiffness_u_n_per_m) {
                 (Some(t), None) => {
-                    let t = bounded(&format!("{p}.torque_n_m"), t, "N·m", f64::MIN, true)?;
+                    let t = finite(&format!("{p}.torque_n_m"), t, "N·m")?;
                     (kind, Held::No, t, None)
                 }
                 (None, Some(k)) => (
@@ -274,10 +310,10 @@ fn role(path: &str, r: &RoleSpec) -> Result<Role, ModelError> {
                     0.0,
                     Some(shaft(k, e.shaft_damping_u_ns_per_m, &format!("{name}.shaft"))?),
                 ),
-                (t, k) => {
+                (t, _) => {
                     return Err(invalid(
                         &p,
-                        format!("torque_n_m = {t:?}, shaft_stiffness_u_n_per_m = {k:?}"),
+                        if t.is_some() { "both given" } else { "neither given" },
                         "exactly one of torque_n_m (a torque) and shaft_stiffness_u_n_per_m (a shaft)",
                     ))
                 }
@@ -302,7 +338,7 @@ fn planet_angles(path: &str, p: &PlanetSetSpec) -> Result<Vec<f64>, ModelError> 
                 if v >= 360.0 || (i > 0 && v <= a[i - 1]) {
                     return Err(invalid(
                         format!("{path}.angles_deg[{i}]"),
-                        format!("{d}°"),
+                        format!("{}°", human_number(d)),
                         "ascending angles in [0°, 360°)",
                     ));
                 }
@@ -349,10 +385,11 @@ fn planet_set(s: usize, p: &PlanetSetSpec, centrals: &[Central]) -> Result<Plane
     let mut ecc = vec![(0.0, 0.0); n];
     for (i, e) in p.planet_errors.iter().enumerate() {
         let k = planet_index(&format!("{path}.planet_errors[{i}].planet"), e.planet, n)?;
-        thickness[k] += e.tooth_thickness_um * UM;
+        let q = format!("{path}.planet_errors[{i}]");
+        thickness[k] += finite(&format!("{q}.tooth_thickness_um"), e.tooth_thickness_um, "µm")? * UM;
         ecc[k] = (
-            nonneg(&format!("{path}.planet_errors[{i}].eccentricity_um"), e.eccentricity_um, "µm")? * UM,
-            e.eccentricity_phase_deg.to_radians(),
+            nonneg(&format!("{q}.eccentricity_um"), e.eccentricity_um, "µm")? * UM,
+            finite(&format!("{q}.eccentricity_phase_deg"), e.eccentricity_phase_deg, "deg")?.to_radians(),
         );
     }
     let steps = p
@@ -365,8 +402,9 @@ fn planet_set(s: usize, p: &PlanetSetSpec, centrals: &[Central]) -> Result<Plane
     let mut pin_errors_m = vec![(0.0, 0.0); n];
     for (i, e) in p.pin_errors_um.iter().enumerate() {
         let k = planet_index(&format!("{path}.pin_errors_um[{i}].planet"), e.planet, n)?;
-        pin_errors_m[k].0 += e.radial * UM;
-        pin_errors_m[k].1 += e.tangential * UM;
+        let q = format!("{path}.pin_errors_um[{i}]");
+        pin_errors_m[k].0 += finite(&format!("{q}.radial"), e.radial, "µm")? * UM;
+        pin_errors_m[k].1 += finite(&format!("{q}.tangential"), e.tangential, "µm")? * UM;
     }
     geometry_checks(&check, &steps, centrals)?;
     Ok(PlanetSet {
