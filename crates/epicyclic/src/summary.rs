@@ -5,9 +5,11 @@
 
 use crate::analysis::LoadSharing;
 use crate::assembly::System;
+use crate::modal::ModalAnalysis;
 use crate::model::GearTrain;
+use crate::solve::Method;
 use crate::solve::RunOutcome;
-use crate::validity::tension_warnings;
+use crate::validity::{resonance_warnings, tension_warnings, time_step_warning};
 use crate::{method_label, PeriodicRun, SimulationRun, TimeVaryingRun};
 use serde::Serialize;
 
@@ -80,6 +82,18 @@ impl<'a> RunSummary<'a> {
         self.warnings.extend(tension_warnings(system, sharing));
     }
 
+    /// Adds the validity warnings on the dynamics of `system`: excitations near a natural
+    /// frequency (`validity::resonance_warnings`) and, for a fixed time step `dt_s`, a step that
+    /// does not resolve the fastest motion to follow (`validity::time_step_warning`). Nothing is
+    /// added when the modal analysis cannot be made (its own command reports why).
+    pub fn check_dynamics(&mut self, train: &GearTrain, system: &System, dt_s: Option<f64>) {
+        let Ok(modes) = ModalAnalysis::new(system) else { return };
+        self.warnings.extend(resonance_warnings(train, system, &modes));
+        if let Some(dt) = dt_s {
+            self.warnings.extend(time_step_warning(train, system, &modes, dt));
+        }
+    }
+
     /// The warnings on the results (those after validation's), for a front end to show.
     pub fn result_warnings(&self) -> &[String] {
         &self.warnings[self.validation_warnings..]
@@ -110,6 +124,7 @@ impl<'a> RunSummary<'a> {
     ) -> Self {
         let mut summary = Self::new(model, method, train, Ok(sharing), sharing.window_s, samples);
         summary.check_validity(system, sharing);
+        summary.check_dynamics(train, system, None);
         summary
     }
 
@@ -132,6 +147,11 @@ impl<'a> RunSummary<'a> {
         if let Ok(sharing) = &run.sharing {
             summary.check_validity(&run.system, sharing);
         }
+        let dt = match run.config.method {
+            Method::Hht { dt_s, .. } => Some(dt_s),
+            Method::DormandPrince { fixed_step_s, .. } => fixed_step_s,
+        };
+        summary.check_dynamics(&run.train, &run.system, dt);
         summary
     }
 }

@@ -19,7 +19,7 @@
 mod fuzz;
 
 use epicyclic::assembly::{assemble, assemble_topology};
-use epicyclic::modal::train_modes;
+use epicyclic::modal::{train_modes, ModalAnalysis, ModalError};
 use epicyclic::model::{preset, topology_preset, ModelError, TopologySpec, TrainSpec};
 use epicyclic::solve::{SolveError, StaticSolution};
 use epicyclic::{Error, PeriodicRun, PlanetaryRun, RunOptions};
@@ -38,6 +38,7 @@ struct Tally {
     planetary_valid: usize,
     planetary_runs: usize,
     planetary_refused: usize,
+    modal_refused: usize,
 }
 
 /// True when `text` shows a Rust debug format or an unrounded float (12+ decimals in a row).
@@ -209,6 +210,13 @@ fn drive(input: &Input, full: bool, tally: &mut Tally) -> Result<(), String> {
                 if let Some(s) = run.sharing.stages.iter().find(|s| !s.lsc.is_finite()) {
                     return Err(format!("{}: LSC {} is not finite", s.name, s.lsc));
                 }
+                // the modes behind the run's resonance and time-step warnings: finite or refused
+                if let Err(e) = ModalAnalysis::new(&system) {
+                    tally.modal_refused += 1;
+                    if e.to_string().is_empty() {
+                        return Err("modal analysis refused without a message".into());
+                    }
+                }
             }
             // the output guard: a non-finite force is refused with the quantity named
             Err(Error::Solve(_) | Error::Analysis(_) | Error::NonFinite(_)) => tally.periodic_refused += 1,
@@ -353,6 +361,15 @@ fn inputs_the_fuzzer_found_stay_fixed() {
         assert_eq!(tally.unsolvable + tally.periodic_refused, 1, "{input:?}: {tally:?}");
         assert_eq!(tally.unsolvable, usize::from(p == "paper-compat"), "{input:?}: {tally:?}");
     }
+    // seed 3001, input 195616: a 1e300 mm face width gives finite masses of 1e299 kg whose support
+    // damping 2ζ√(k·m) overflowed (NaN for ζ = 0): ζ = 0 is now no damping, ζ > 0 is refused
+    let sets = ["stage1.face_width_mm=1e300", "shafts.damping_ratio=-0.0"];
+    let input = Input::Sets { preset: "paper", sets: sets.iter().map(|s| s.to_string()).collect() };
+    let mut tally = Tally::default();
+    assert_eq!(drive(&input, true, &mut tally), Ok(()), "{input:?}");
+    assert_eq!(tally.invalid, 1, "{tally:?}");
+    let message = spec_of(&input).and_then(|s| s.validate()).expect_err("refused").to_string();
+    assert!(message.starts_with("supports.") && message.contains("damping_ratio"), "{message}");
     let spec = preset("paper").and_then(|s| s.with_assignments(&["material.rim_thickness_modules=1e300"]));
     let message = spec.and_then(|s| s.validate()).expect_err("refused").to_string();
     assert!(message.starts_with("bodies.ring.mass_kg = inf kg"), "{message}");
@@ -383,6 +400,21 @@ fn planetary_inputs_the_fuzzer_found_stay_fixed() {
         ("lin-parker-1999", &["operating.input_speed_rpm=1e300"], "operating.input_speed_rpm = 1e300 r/min"),
         ("demo-30-30-90", &["operating.input_speed_rpm=-1e300"], "operating.input_speed_rpm = -1e300 r/min"),
     ];
+    // seed 3001 of the campaign, input 95879: a 1e-300 kg torsional mass gave an infinite natural
+    // frequency, now refused by the modal output guard with the quantity named
+    let sets = [
+        "member[0].torsional_mass_kg=0",
+        "member[2].errors.profile_um=0e0",
+        "member[0].torsional_mass_kg=1e-300",
+    ];
+    let input =
+        Input::TopologySets { preset: "lin-parker-1999", sets: sets.iter().map(|s| s.to_string()).collect() };
+    assert_eq!(drive(&input, true, &mut Tally::default()), Ok(()), "{input:?}");
+    let topo = topology_spec_of(&input).and_then(|s| s.validate()).expect("valid");
+    match train_modes(&assemble_topology(&topo)) {
+        Err(ModalError::NonFinite(what)) => assert!(what.contains("natural frequency of mode"), "{what}"),
+        other => panic!("expected a non-finite refusal, got {other:?}"),
+    }
     for (p, sets, message) in found {
         let input = Input::TopologySets { preset: p, sets: sets.iter().map(|s| s.to_string()).collect() };
         let mut tally = Tally::default();

@@ -133,6 +133,7 @@ pub fn train_modes(system: &System) -> Result<TrainModes, ModalError> {
         });
     }
     classify_groups(system, &raw, speed, !rigid.is_empty(), &mut modes);
+    super::check_finite_modes(modes.iter().map(|m| (m.frequency_rad_per_s, None, &[][..])))?;
     Ok(TrainModes {
         carrier_speed_rad_per_s: speed,
         rigid_body: rigid.len(),

@@ -90,6 +90,33 @@ pub enum ModalError {
     /// A request makes no sense (speed range, tolerance).
     #[error("{0}")]
     BadRequest(String),
+    /// An output is not finite (the first one named): finite inputs whose scales overflow, e.g.
+    /// a 1e-300 kg body on a 1e8 N/m spring.
+    #[error("non-finite result: {0}")]
+    NonFinite(String),
+}
+
+/// The output guard of the modal layer: the first mode (1-based in the message) whose natural
+/// frequency, damping ratio or shape is not finite, named, or `Ok`.
+pub(crate) fn check_finite_modes<'a>(
+    modes: impl IntoIterator<Item = (f64, Option<f64>, &'a [f64])>,
+) -> Result<(), ModalError> {
+    for (r, (omega, zeta, shape)) in modes.into_iter().enumerate() {
+        let what = if !omega.is_finite() {
+            "natural frequency"
+        } else if zeta.is_some_and(|z| !z.is_finite()) {
+            "damping ratio"
+        } else if shape.iter().any(|v| !v.is_finite()) {
+            "mode shape"
+        } else {
+            continue;
+        };
+        return Err(ModalError::NonFinite(format!(
+            "the {what} of mode {} (natural frequency {omega} rad/s): check for a mass or stiffness many orders of magnitude from the others",
+            r + 1
+        )));
+    }
+    Ok(())
 }
 
 /// Tolerances of the grouping and classification.
@@ -271,6 +298,11 @@ impl ModalAnalysis {
                 });
             }
         }
+        check_finite_modes(
+            modes
+                .iter()
+                .map(|m| (m.natural_frequency_rad_per_s, m.damping.map(|d| d.damping_ratio), &m.shape[..])),
+        )?;
         Ok(Self { modes, groups, damped, options })
     }
 

@@ -87,6 +87,28 @@ fn ratio(path: &str, v: f64) -> Result<f64, ModelError> {
     non_negative(path, v, "")
 }
 
+/// The viscous damping c = 2ζ√(k·m) [N·s/m] of damping ratio ζ (field `path`) on stiffness `k`
+/// [N/m] and mass `m` [kg]: zero when ζ = 0, and an error naming the ratio when k·m overflows
+/// (a geometry-derived mass of 1e299 kg is finite, its damping is not).
+fn damping_of_ratio(path: &str, zeta: f64, k: f64, m: f64) -> Result<f64, ModelError> {
+    let c = 2.0 * zeta * (k * m).sqrt();
+    if c.is_finite() {
+        return Ok(c);
+    }
+    if zeta == 0.0 {
+        return Ok(0.0);
+    }
+    Err(invalid(
+        path,
+        human_number(zeta),
+        format!(
+            "a ratio whose damping 2ζ√(k·m) is a finite number (k = {} N/m, m = {} kg give {c} N·s/m): check the stiffness and the geometry behind the mass",
+            human_number(k),
+            human_number(m)
+        ),
+    ))
+}
+
 impl TrainSpec {
     /// Checks the specification and converts it to SI units.
     pub fn validate(&self) -> Result<GearTrain, ModelError> {
@@ -479,7 +501,10 @@ impl TrainSpec {
         let zeta = ratio("coupling.damping_ratio", self.coupling.damping_ratio)?;
         let (j1, j2) = (p1.mass.inertia_kg_m2, p2.mass.inertia_kg_m2);
         let me = j1 * j2 / ((j1 + j2) * p1.base_radius_m.powi(2));
-        Ok(SpringDamper { stiffness_n_per_m: k, damping_ns_per_m: 2.0 * zeta * (k * me).sqrt() })
+        Ok(SpringDamper {
+            stiffness_n_per_m: k,
+            damping_ns_per_m: damping_of_ratio("coupling.damping_ratio", zeta, k, me)?,
+        })
     }
 
     fn shafts(&self, ring: &BodyModel, sun: &BodyModel) -> Result<Shafts, ModelError> {
@@ -488,7 +513,11 @@ impl TrainSpec {
         let paper = self.anchor == AnchorMode::PaperCompat;
         let shaft = |path: &str, k: f64, body: &BodyModel, used: bool| -> Result<SpringDamper, ModelError> {
             let k = if used { positive(path, k, "N/m")? } else { non_negative(path, k, "N/m")? };
-            let c = if paper { 0.0 } else { 2.0 * zeta * (k * body.torsional_mass_kg()).sqrt() };
+            let c = if paper {
+                0.0
+            } else {
+                damping_of_ratio("shafts.damping_ratio", zeta, k, body.torsional_mass_kg())?
+            };
             Ok(SpringDamper { stiffness_n_per_m: k, damping_ns_per_m: c })
         };
         let sun_used = matches!(self.anchor, AnchorMode::SunAnchored | AnchorMode::PaperCompat);
@@ -707,9 +736,10 @@ fn support(path: &str, s: &SupportSpec, mass_kg: f64) -> Result<Support, ModelEr
         Some(v) => non_negative(&format!("{path}.axial_n_per_m"), v, "N/m")?,
         None => kr,
     };
-    let zeta = ratio(&format!("{path}.damping_ratio"), s.damping_ratio)?;
-    let c = |k: f64| 2.0 * zeta * (k * mass_kg).sqrt();
-    Ok(Support { radial_n_per_m: kr, axial_n_per_m: kz, radial_ns_per_m: c(kr), axial_ns_per_m: c(kz) })
+    let ratio_path = format!("{path}.damping_ratio");
+    let zeta = ratio(&ratio_path, s.damping_ratio)?;
+    let c = |k: f64| damping_of_ratio(&ratio_path, zeta, k, mass_kg);
+    Ok(Support { radial_n_per_m: kr, axial_n_per_m: kz, radial_ns_per_m: c(kr)?, axial_ns_per_m: c(kz)? })
 }
 
 struct ErrorValues {
