@@ -150,3 +150,28 @@ fn help_documents_the_exit_codes() {
     let text = stdout(&o);
     assert!(text.contains("Exit codes: 0 success; 2 the input or the model is unusable"), "{text}");
 }
+
+// What to build 2: the dynamics warnings reach the user on stderr and in the JSON `warnings`:
+// realistic-tv at 400 r/min puts its mesh 1 line within 1 % of mode 1; a 0.05 s step gives a
+// few steps per revolution of the sun (ten steps keep the run short).
+#[test]
+fn resonance_and_time_step_warnings_are_on_stderr_and_in_json() {
+    let cases: [(&[&str], &str); 2] = [
+        (
+            &["run", "--preset", "realistic-tv", "--set", "operating.input_speed_rpm=400"],
+            "resonance: the mesh 1 1×",
+        ),
+        (
+            &["simulate", "--t-end", "0.5", "--window", "0:0.5", "--set", "simulation.dt_s=0.05"],
+            "time step: simulation.dt_s = 0.05 s",
+        ),
+    ];
+    for (args, text) in cases {
+        let o = epicyclic(&[args, &["--format", "json"]].concat());
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stderr(&o).contains(&format!("warning: {text}")), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+        let warnings = v["warnings"].as_array().expect("warnings");
+        assert!(warnings.iter().any(|w| w.as_str().is_some_and(|w| w.starts_with(text))), "{warnings:?}");
+    }
+}

@@ -136,9 +136,10 @@ pub fn time_step_warning(
     let excitations = present_excitations(train, system);
     let (exc_name, exc_w) = excitations.iter().max_by(|a, b| a.1.total_cmp(&b.1))?.clone();
     let mut fastest = (format!("the {exc_name} excitation"), exc_w);
+    // modes ascend: the highest one followed is the last at or below the factor
     let followed =
-        modes.modes.iter().filter(|m| m.natural_frequency_rad_per_s <= FOLLOWED_MODE_FACTOR * exc_w);
-    if let Some(m) = followed.last() {
+        modes.modes.iter().rev().find(|m| m.natural_frequency_rad_per_s <= FOLLOWED_MODE_FACTOR * exc_w);
+    if let Some(m) = followed {
         fastest = (format!("mode {} ({})", m.index + 1, m.class.label()), m.natural_frequency_rad_per_s);
     }
     let contact = system.meshes.iter().any(|m| !m.law.is_linear());
