@@ -69,6 +69,15 @@ fn run_limited(args: &[String], limit: Duration) -> Result<(Option<i32>, String)
     }
 }
 
+/// True when stderr is validation warnings (`warning: ` lines, each possibly continued) followed
+/// by an `error: ` message with some text: the model's warnings are printed before it fails.
+fn names_an_error(err: &str) -> bool {
+    let mut lines = err.lines().skip_while(|l| !l.starts_with("error: "));
+    let first = lines.next().unwrap_or("");
+    first.len() > 10
+        && err.lines().take_while(|l| !l.starts_with("error: ")).all(|l| l.starts_with("warning: "))
+}
+
 fn check(args: &[String]) -> Result<Option<i32>, String> {
     let (code, err) = run_limited(args, Duration::from_secs(60))?;
     if code == Some(1) {
@@ -79,7 +88,7 @@ fn check(args: &[String]) -> Result<Option<i32>, String> {
     }
     match code {
         Some(0) | Some(1) => Ok(code),
-        Some(2) if err.starts_with("error: ") && err.len() > 10 => Ok(code),
+        Some(2) if names_an_error(&err) => Ok(code),
         other => Err(format!("exit {other:?}: {err}")),
     }
 }
