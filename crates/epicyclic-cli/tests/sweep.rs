@@ -292,3 +292,51 @@ fn parquet_table_holds_exactly_the_csv_rows() {
     }
     assert_eq!(n, csv_rows.len());
 }
+
+/// Backlash + ContactLine on both stages, 16 steps per fastest mesh period, window 10…20 ms.
+const NONLINEAR_SPEED: [&str; 6] = [
+    "stage1.law.kind=\"Backlash\"",
+    "stage2.law.kind=\"Backlash\"",
+    "stage1.stiffness_model=\"ContactLine\"",
+    "stage2.stiffness_model=\"ContactLine\"",
+    "simulation.steps_per_mesh_period=16",
+    "simulation.window_start_s=0.01",
+];
+
+/// A nonlinear speed sweep gives each point its own Δt (T_mesh,fast / 16 at its speed) and so
+/// the rows of `simulate` run on each point alone. Both validate the point's model and integrate
+/// with the same deterministic HHT-α code, so the stage LSCs agree bitwise (the CSV writes the
+/// shortest round-trip form, JSON parses it back exactly). Had the sweep kept the base model's
+/// step (the default speed), its rows would differ from the runs at 1000 and 3000 r/min.
+#[test]
+fn nonlinear_speed_sweep_rows_equal_simulate_runs_of_each_point() {
+    let tmp = scratch("speed");
+    let out = tmp.path().join("out");
+    let mut base: Vec<&str> = NONLINEAR_SPEED.iter().flat_map(|s| ["--set", s]).collect();
+    base.extend(["--set", "simulation.window_end_s=0.02", "--method", "hht"]);
+    sweep(&["operating.input_speed_rpm=1000.0,3000.0"], &out, &base);
+    let text = String::from_utf8(read(&out.join("sweep.csv"))).expect("utf-8");
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().expect("header").clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name}"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("record")).collect();
+    assert_eq!(rows.len(), 2);
+    // Δt = 60 / (rpm × 320 × 16) s: 320 stage-2 meshes per ring revolution (teeth 160/40/80/40)
+    for (row, (rpm, dt)) in rows.iter().zip([("1000", "1.171875e-5"), ("3000", "3.90625e-6")]) {
+        let speed = format!("operating.input_speed_rpm={rpm}");
+        let mut args = vec!["simulate", "--format", "json", "--set", &speed];
+        args.extend(&base);
+        let o = epicyclic(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+        let method = v["method"].as_str().expect("method");
+        assert!(method.contains(&format!("Δt = {dt} s")), "{rpm} r/min: {method}");
+        for k in 0..2 {
+            let single = v["sharing"]["stages"][k]["lsc"].as_f64().expect("lsc");
+            let swept: f64 = row[col(&format!("stage{}_lsc", k + 1))].parse().expect("lsc");
+            assert_eq!(swept.to_bits(), single.to_bits(), "{rpm} r/min stage {}", k + 1);
+        }
+    }
+    // the two speeds load the stars differently (the points are not one repeated run)
+    assert_ne!(rows[0][col("stage1_lsc")], rows[1][col("stage1_lsc")]);
+}

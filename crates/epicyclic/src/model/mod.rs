@@ -133,6 +133,7 @@ fn adams_verification(spec: &mut TrainSpec) {
         window_end_s: Some(0.5),
         dt_s: 1e-5,
         output_dt_s: Some(1e-3),
+        steps_per_mesh_period: None,
         hht_alpha: -0.05,
         rtol: 1e-3,
         atol: 1e-6,

@@ -351,6 +351,13 @@ pub struct SimulationSpec {
     pub dt_s: f64,
     /// Output (sampling) interval [s]; omitted means Δt.
     pub output_dt_s: Option<f64>,
+    /// Steps n per period of the fastest mesh: when given, the step is
+    /// Δt = min(`dt_s`, T_mesh,fast / n), worked out from the model's own input speed when it is
+    /// validated (so every point of a speed sweep resolves its mesh period). The fastest mesh
+    /// period is 2π / (Ω_I z_I max(1, z_p2/z_p1)) (stage 1 meshes at z_I Ω_I, stage 2 at
+    /// z_S Ω_S = z_I z_p2 Ω_I / z_p1). Omitted (the default) means Δt = `dt_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps_per_mesh_period: Option<u32>,
     /// HHT α ∈ [−1/3, 0].
     pub hht_alpha: f64,
     /// Dormand–Prince relative tolerance.
@@ -370,6 +377,7 @@ impl Default for SimulationSpec {
             window_end_s: None,
             dt_s: 1e-4,
             output_dt_s: None,
+            steps_per_mesh_period: None,
             hht_alpha: -0.05,
             rtol: 1e-3,
             atol: 1e-6,

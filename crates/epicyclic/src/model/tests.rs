@@ -125,3 +125,47 @@ fn non_finite_values_never_pass_validation() {
         assert!(m.starts_with(path), "{path}: {m}");
     }
 }
+
+/// `simulation.steps_per_mesh_period` = n gives every model its own step from its own speed:
+/// Δt = min(dt_s, T_mesh,fast / n) with T_mesh,fast = 60 / (rpm z_I max(1, z_p2/z_p1)) s (the
+/// stage-2 mesh of the default teeth 160/40/80/40 runs at 320 × the ring's revolutions). The
+/// expected values are written from the tooth numbers, not from the code's formula; the output
+/// interval follows Δt when `output_dt_s` is omitted. Tolerance: one rounding of the quotient.
+#[test]
+fn steps_per_mesh_period_sets_the_step_from_the_fastest_mesh_at_each_speed() {
+    let mut spec = TrainSpec::default();
+    spec.simulation.steps_per_mesh_period = Some(32);
+    for rpm in [100.0, 3000.0] {
+        spec.operating.input_speed_rpm = rpm;
+        let expected = 60.0 / (rpm * 320.0 * 32.0);
+        let s = spec.validate().expect("valid").simulation;
+        assert!((s.dt_s - expected).abs() <= 1e-15 * expected, "{rpm} r/min: {} s", s.dt_s);
+        assert_eq!(s.output_dt_s, s.dt_s, "{rpm} r/min");
+    }
+    // dt_s caps it: at 100 r/min the mesh period / 10 = 187.5 µs is longer than dt_s = 1e-4 s
+    spec.operating.input_speed_rpm = 100.0;
+    spec.simulation.steps_per_mesh_period = Some(10);
+    assert_eq!(spec.validate().expect("valid").simulation.dt_s, 1e-4);
+}
+
+#[test]
+fn steps_per_mesh_period_is_omitted_from_written_files_while_unset() {
+    let text = TrainSpec::default().to_toml_string().expect("writes");
+    assert!(!text.contains("steps_per_mesh_period"), "{text}");
+    let mut spec = TrainSpec::default();
+    spec.simulation.steps_per_mesh_period = Some(24);
+    let text = spec.to_toml_string().expect("writes");
+    assert!(text.contains("steps_per_mesh_period = 24"), "{text}");
+    assert_eq!(TrainSpec::from_toml_str(&text).expect("parses"), spec);
+}
+
+#[test]
+fn steps_per_mesh_period_of_zero_or_too_many_names_the_field() {
+    for n in [0, 10_001, u32::MAX] {
+        let mut spec = TrainSpec::default();
+        spec.simulation.steps_per_mesh_period = Some(n);
+        let message = spec.validate().expect_err("invalid").to_string();
+        assert!(message.contains("simulation.steps_per_mesh_period"), "{message}");
+        assert!(message.contains(&n.to_string()) && message.contains("10000"), "{message}");
+    }
+}

@@ -13,6 +13,9 @@ use crate::gear::{annulus_mass_properties, Flank, Gear, MeshGeometry, MeshKind, 
 
 const UM: f64 = 1e-6;
 const MM: f64 = 1e-3;
+/// Largest accepted `simulation.steps_per_mesh_period`: HHT-α at α ≈ −0.05 resolves a mesh
+/// harmonic well with a few dozen steps per period; ten thousand only multiplies the run time.
+const MAX_STEPS_PER_MESH_PERIOD: u32 = 10_000;
 
 fn invalid(path: &str, value: impl std::fmt::Display, expected: impl Into<String>) -> ModelError {
     ModelError::Invalid { path: path.to_string(), value: value.to_string(), expected: expected.into() }
@@ -604,7 +607,7 @@ impl TrainSpec {
     fn simulation_settings(&self, speed_rad_per_s: f64) -> Result<SimulationSettings, ModelError> {
         let s = &self.simulation;
         let t0 = non_negative("simulation.window_start_s", s.window_start_s, "s")?;
-        let dt = positive("simulation.dt_s", s.dt_s, "s")?;
+        let dt = self.step_s(speed_rad_per_s)?;
         let out = match s.output_dt_s {
             Some(v) => positive("simulation.output_dt_s", v, "s")?,
             None => dt,
@@ -680,6 +683,30 @@ impl TrainSpec {
             sun_clocking_rad: finite("contact.sun_clocking_rad", c.sun_clocking_rad, "rad")?,
             dt_s: positive("contact.dt_s", c.dt_s, "s")?,
         })
+    }
+
+    /// The HHT step Δt [s]: `simulation.dt_s`, or with `simulation.steps_per_mesh_period` = n
+    /// the smaller of it and T_mesh,fast / n at the input speed Ω_I [rad/s].
+    fn step_s(&self, speed_rad_per_s: f64) -> Result<f64, ModelError> {
+        let s = &self.simulation;
+        let dt = positive("simulation.dt_s", s.dt_s, "s")?;
+        let Some(n) = s.steps_per_mesh_period else { return Ok(dt) };
+        if !(1..=MAX_STEPS_PER_MESH_PERIOD).contains(&n) {
+            return Err(invalid(
+                "simulation.steps_per_mesh_period",
+                n,
+                format!("must be a whole number of steps between 1 and {MAX_STEPS_PER_MESH_PERIOD}"),
+            ));
+        }
+        Ok(dt.min(self.fastest_mesh_period_s(speed_rad_per_s) / f64::from(n)))
+    }
+
+    /// The shorter of the two stages' mesh periods [s] at the input speed Ω_I [rad/s]: stage 1
+    /// meshes at z_I Ω_I, stage 2 at z_S Ω_S = z_I z_p2 Ω_I / z_p1 (carrier fixed).
+    fn fastest_mesh_period_s(&self, speed_rad_per_s: f64) -> f64 {
+        let t = &self.teeth;
+        let ratio = (f64::from(t.large_star) / f64::from(t.small_star)).max(1.0);
+        std::f64::consts::TAU / (speed_rad_per_s * f64::from(t.ring) * ratio)
     }
 
     /// T_c of the ring, stars and sun (§1.1) for the spec's tooth numbers [s].
