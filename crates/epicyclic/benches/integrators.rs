@@ -14,7 +14,7 @@
 //!   stepper's own mesh forces in the samples.
 //! - A nonlinear speed study: input speed 100…3000 r/min (8 points), Backlash + ContactLine, on
 //!   both cores, each point from the frozen statics through a settling time of 0.05 s, then two
-//!   common periods; Δt = T_mesh,2 / 32 (32 steps per stage-2 mesh period, capped at 1e-4 s). The
+//!   common periods; Δt = T_mesh,2 / 32 (`steps_per_mesh_period = 32`, capped at 1e-4 s). The
 //!   steady state is judged by the stage LSCs of the two consecutive common periods: their largest
 //!   difference over the points is printed (a periodic response gives equal LSCs).
 //! - Dormand–Prince at ode45's tolerances (rtol 1e-3, atol 1e-6) on the linear model.
@@ -129,9 +129,9 @@ fn speed_points() -> Vec<(f64, TrainSpec)> {
             let rpm = 100.0 + 2900.0 * f64::from(i) / 7.0;
             let mut s = base.clone();
             s.operating.input_speed_rpm = rpm;
-            // stage-2 mesh frequency z_S Ω_S / 2π with Ω_S = 8 Ω_I for the default teeth
-            let f_mesh2 = 40.0 * 8.0 * rpm / 60.0;
-            s.simulation.dt_s = (1.0 / (32.0 * f_mesh2)).min(1e-4);
+            // Δt = min(1e-4 s, T_mesh,2 / 32): the stage-2 mesh (z_S Ω_S = 320 Ω_I for the
+            // default teeth) is the fastest
+            s.simulation.steps_per_mesh_period = Some(32);
             s.simulation.window_start_s = 0.05;
             s.simulation.window_periods = 2;
             (rpm, s)
