@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use epicyclic::model::{preset, topology_preset, GearTrain, TopologySpec, TrainSpec};
+use epicyclic::model::{Document, GearTrain, TopologySpec, TrainSpec, ValidModel};
 use std::path::PathBuf;
 
 /// Bad user input: reported with exit code 2.
@@ -40,67 +40,71 @@ impl ModelArgs {
         }
     }
 
-    /// The model in the topology form (PLANETARY.md §1.2), with the overrides applied, when the
-    /// preset is a planetary one or the file has `[[member]]` tables; `None` for a star model.
-    pub fn topology(&self) -> Result<Option<TopologySpec>> {
-        let base = match (&self.model, self.preset.as_deref()) {
-            (Some(path), _) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
-                let is_topology = text.parse::<toml::Table>().is_ok_and(|t| t.contains_key("member"));
-                if !is_topology {
-                    return Ok(None);
-                }
-                TopologySpec::from_toml_str(&text)
-                    .map_err(|e| InputError(format!("{}: {e}", path.display())))?
-            }
-            (None, Some(name)) => match topology_preset(name) {
-                Some(spec) => spec.map_err(|e| InputError(e.to_string()))?,
-                None => return Ok(None),
-            },
-            (None, None) => return Ok(None),
-        };
-        Ok(Some(base.with_assignments(&self.set).map_err(|e| InputError(e.to_string()))?))
-    }
-
-    /// Loads the spec and applies the overrides (no validation yet).
-    pub fn spec(&self) -> Result<TrainSpec> {
+    /// The model in either form (a star train, or topology data when the preset is a planetary
+    /// one or the file has `[[member]]` / `[[planet_set]]` tables), with the overrides applied
+    /// (no validation yet).
+    pub fn document(&self) -> Result<Document> {
         let base = match &self.model {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
-                TrainSpec::from_toml_str(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))?
+                Document::from_toml_str(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))?
             }
-            None => {
-                preset(self.preset.as_deref().unwrap_or("paper")).map_err(|e| InputError(e.to_string()))?
-            }
+            None => Document::preset(self.preset.as_deref().unwrap_or("paper"))
+                .map_err(|e| InputError(e.to_string()))?,
         };
         Ok(base.with_assignments(&self.set).map_err(|e| InputError(e.to_string()))?)
     }
 
-    /// Loads, overrides and validates.
+    /// The model in the topology form (PLANETARY.md §1.2), with the overrides applied; `None` for
+    /// a star model.
+    pub fn topology(&self) -> Result<Option<TopologySpec>> {
+        Ok(match self.document()? {
+            Document::Topology(spec) => Some(spec),
+            Document::Star(_) => None,
+        })
+    }
+
+    /// The star-train spec with the overrides applied (no validation yet); a planetary model is
+    /// an input error for the commands that take star trains only.
+    pub fn spec(&self) -> Result<TrainSpec> {
+        match self.document()? {
+            Document::Star(spec) => Ok(spec),
+            Document::Topology(_) => Err(InputError(format!(
+                "model `{}` is a planetary (topology) model; this command takes star-train models only (run, simulate, modes, sweep and export-system take both)",
+                self.label()
+            ))
+            .into()),
+        }
+    }
+
+    /// Loads, overrides and validates a star-train model.
     pub fn load(&self) -> Result<(TrainSpec, GearTrain)> {
         let spec = self.spec()?;
         let train = spec.validate().map_err(|e| InputError(e.to_string()))?;
-        for w in &train.warnings {
-            eprintln!("warning: {w}");
-        }
+        print_warnings(&train.warnings);
         Ok((spec, train))
+    }
+}
+
+/// Validation warnings on stderr.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
     }
 }
 
 /// `epicyclic show-model`: the resolved model as TOML.
 pub fn show_model(args: &ModelArgs) -> Result<()> {
-    if let Some(spec) = args.topology()? {
-        spec.validate().map_err(|e| InputError(e.to_string()))?;
-        let text = spec.to_toml_string().context("writing the model as TOML")?;
-        return crate::output::print_stdout(&text);
-    }
-    let (spec, train) = args.load()?;
-    let resolved = spec.resolved().map_err(|e| InputError(e.to_string()))?;
+    let doc = args.document()?;
+    let valid = doc.validate().map_err(|e| InputError(e.to_string()))?;
+    print_warnings(valid.warnings());
+    let resolved = doc.resolved().map_err(|e| InputError(e.to_string()))?;
     let text = resolved.to_toml_string().context("writing the model as TOML")?;
-    crate::output::print_stdout(&annotate_stiffness(&text, &train))?;
-    Ok(())
+    match &valid {
+        ValidModel::Star(train) => crate::output::print_stdout(&annotate_stiffness(&text, train)),
+        ValidModel::Topology(_) => crate::output::print_stdout(&text),
+    }
 }
 
 /// Appends the computed mean stiffness as a comment to each stage's `stiffness_mean` line (the

@@ -71,12 +71,7 @@ fn main() {
         Command::Run(args) => run_cmd::run(&args),
         Command::Presets => {
             let list: String =
-                epicyclic::model::PRESETS.iter().map(|(name, d)| format!("{name:<14} {d}\n")).collect();
-            let list = list
-                + &epicyclic::model::TOPOLOGY_PRESETS
-                    .iter()
-                    .map(|(name, d)| format!("{name:<14} {d}\n"))
-                    .collect::<String>();
+                epicyclic::model::all_presets().map(|(name, d)| format!("{name:<14} {d}\n")).collect();
             output::print_stdout(&list)
         }
         Command::ShowModel(args) => input::show_model(&args),

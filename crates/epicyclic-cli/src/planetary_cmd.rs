@@ -5,14 +5,16 @@
 //! Units at this edge: r/min for speeds, Hz for frequencies; JSON keys carry the unit.
 
 use crate::input::{InputError, ModelArgs};
-use crate::output::{ensure_dir, print_stdout, write_time_series};
+use crate::output::{ensure_dir, print_stdout, write_time_series, TimeSeriesWriter};
 use crate::plot::{Axis, LineChart, Series};
 use anyhow::{Context, Result};
 use epicyclic::assembly::{assemble_topology, System};
 use epicyclic::modal::{train_modes, TrainModeClass, TrainModes};
 use epicyclic::model::topology::MemberKind;
 use epicyclic::model::{Topology, TopologySpec};
-use epicyclic::{PlanetaryRun, RunOptions};
+use epicyclic::planetary_summary::PlanetarySummary;
+use epicyclic::solve::{Decimate, NullObserver, Observer};
+use epicyclic::{PlanetaryRun, PlanetarySimulationRun, RunOptions};
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::path::Path;
@@ -30,62 +32,12 @@ pub fn validate(spec: &TopologySpec) -> Result<Topology> {
     Ok(topo)
 }
 
-#[derive(Serialize)]
-struct SpeedRow {
-    member: String,
-    speed_rpm: f64,
-}
-
-#[derive(Serialize)]
-struct RunReport<'a> {
-    model: String,
-    method: &'static str,
-    dofs: usize,
-    carrier_speed_rpm: f64,
-    speeds: Vec<SpeedRow>,
-    ideal_torques_n_m: Vec<(String, f64)>,
-    sharing: &'a epicyclic::analysis::LoadSharing,
-}
-
-fn speeds(topo: &Topology) -> Vec<SpeedRow> {
-    let mut out: Vec<SpeedRow> = topo
-        .members
-        .iter()
-        .zip(&topo.kinematics.member_ratio)
-        .map(|(m, r)| SpeedRow { member: m.name.clone(), speed_rpm: rpm(r * topo.input_speed_rad_per_s) })
-        .collect();
-    for (s, r) in topo.kinematics.planet_ratio.iter().enumerate() {
-        out.push(SpeedRow {
-            member: format!("planets {}", s + 1),
-            speed_rpm: rpm(r * topo.input_speed_rad_per_s),
-        });
-    }
-    out
-}
-
 /// `epicyclic run` of a topology model.
 pub fn run(args: &crate::run_cmd::RunArgs, spec: &TopologySpec) -> Result<()> {
     let topo = validate(spec)?;
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
-    let run = PlanetaryRun::of(topo, options).map_err(|e| match e {
-        epicyclic::Error::Assembly(a) => anyhow::Error::new(InputError(a.to_string())),
-        other => anyhow::Error::new(other).context("exact periodic solution"),
-    })?;
-    let topo = &run.topology;
-    let report = RunReport {
-        model: args.model.label(),
-        method: "exact periodic steady state",
-        dofs: run.system.dof_count(),
-        carrier_speed_rpm: rpm(topo.carrier_speed_rad_per_s(0)),
-        speeds: speeds(topo),
-        ideal_torques_n_m: topo
-            .members
-            .iter()
-            .map(|m| m.name.clone())
-            .zip(topo.kinematics.ideal_torque_nm.iter().copied())
-            .collect(),
-        sharing: &run.steady.sharing,
-    };
+    let run = PlanetaryRun::of(topo, options).map_err(pipeline_error("exact periodic solution"))?;
+    let report = PlanetarySummary::periodic(args.model.label(), &run);
     let text = serde_json::to_string_pretty(&report).context("serialising the report")?;
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
@@ -113,16 +65,112 @@ pub fn run(args: &crate::run_cmd::RunArgs, spec: &TopologySpec) -> Result<()> {
     print_stdout(&run_table(&report))
 }
 
-fn run_table(r: &RunReport) -> String {
+/// A library error as the CLI reports it: bad input (an invalid model, a train that is not
+/// anchored) exits 2, anything else is a failure of `what`.
+fn pipeline_error(what: &'static str) -> impl Fn(epicyclic::Error) -> anyhow::Error {
+    move |e| match e {
+        epicyclic::Error::Assembly(a) => anyhow::Error::new(InputError(a.to_string())),
+        epicyclic::Error::Model(m) => anyhow::Error::new(InputError(m.to_string())),
+        other => anyhow::Error::new(other).context(what),
+    }
+}
+
+fn run_table(r: &PlanetarySummary) -> String {
     let mut s = format!(
         "model {} — {} ({} DOFs), carrier {:.2} r/min\n",
         r.model, r.method, r.dofs, r.carrier_speed_rpm
     );
-    for g in &r.sharing.stages {
+    if let (Some((t0, t1)), Some(n)) = (r.window_s, r.samples) {
+        s += &format!("window {t0:.4}–{t1:.4} s, {n} samples\n");
+    }
+    if let Some(outcome) = &r.solver {
+        let st = &outcome.stats;
+        s += &format!(
+            "solver: {:?} at t = {:.4} s — {} steps accepted, {} rejected, {} factorisations, {:.3} s wall\n",
+            outcome.stop,
+            st.t_final_s,
+            st.accepted_steps,
+            st.rejected_steps,
+            st.factorizations,
+            st.wall_time_s
+        );
+    }
+    let Some(sharing) = r.sharing else {
+        return s + &format!(
+            "load sharing UNDEFINED: {}\n",
+            r.sharing_error.as_deref().unwrap_or("no samples")
+        );
+    };
+    for g in &sharing.stages {
         let per: Vec<String> = g.star_max.iter().map(|v| format!("{v:.6}")).collect();
         s += &format!("  group {:<12} LSC {:.7}   planets (max) {}\n", g.name, g.lsc, per.join(" "));
     }
     s
+}
+
+/// `epicyclic simulate` of a topology model: HHT-α or Dormand–Prince on the System with the
+/// carrier-frame terms, the time series streamed to `--out DIR/timeseries.csv`, load sharing per
+/// mesh group over the window.
+pub fn simulate(
+    args: &crate::simulate_cmd::SimulateArgs,
+    spec: &TopologySpec,
+    request: &epicyclic::SimulationRequest,
+) -> Result<()> {
+    let (topo, system, settings, config) =
+        PlanetarySimulationRun::prepare(spec, request).map_err(|e| match e {
+            epicyclic::Error::Model(m) => anyhow::Error::new(InputError(m.to_string())),
+            other => anyhow::Error::new(other).context("preparing the time integration"),
+        })?;
+    crate::input::print_warnings(&topo.warnings);
+    if let Some(dir) = &args.out {
+        ensure_dir(dir)?;
+    }
+    let result = {
+        let mut writer = match &args.out {
+            Some(dir) => Some(Decimate::new(
+                TimeSeriesWriter::create(&dir.join("timeseries.csv"), &system)?,
+                args.decimate as usize,
+            )),
+            None => None,
+        };
+        let mut progress = crate::simulate_cmd::Progress::new(config.t_end_s);
+        let result = {
+            let mut observer: (&mut dyn Observer, &mut crate::simulate_cmd::Progress) = match writer.as_mut()
+            {
+                Some(w) => (w, &mut progress),
+                None => (&mut NullObserver, &mut progress),
+            };
+            PlanetarySimulationRun::of(topo, system.clone(), settings, config, &mut observer)
+        };
+        progress.finish();
+        if let Some(w) = writer {
+            w.inner.finish()?;
+        }
+        result
+    };
+    let run = result.map_err(pipeline_error("time integration"))?;
+    let report = PlanetarySummary::simulation(args.model.label(), &run);
+    for w in report.warnings.iter().skip(run.topology.warnings.len()) {
+        eprintln!("warning: {w}");
+    }
+    let text = serde_json::to_string_pretty(&report).context("serialising the report")?;
+    if let Some(dir) = &args.out {
+        std::fs::write(dir.join("summary.json"), &text).context("writing summary.json")?;
+        if args.plot {
+            let label = format!("{} ({})", args.model.label(), report.method);
+            crate::history_plot::write_time_histories(
+                dir,
+                &run.system,
+                &label,
+                &run.trajectory.times_s,
+                &run.trajectory.mesh_forces_n,
+            )?;
+        }
+    }
+    if args.format == crate::run_cmd::Format::Json {
+        return print_stdout(&format!("{text}\n"));
+    }
+    print_stdout(&run_table(&report))
 }
 
 #[derive(Serialize)]

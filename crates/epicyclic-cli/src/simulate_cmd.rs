@@ -96,13 +96,16 @@ fn window(text: &str) -> Result<(f64, f64)> {
 
 /// Runs `epicyclic simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let (_, mut train) = args.model.load()?;
     let window_s = args.window.as_deref().map(window).transpose()?;
     if let Some(t) = args.t_end {
         if !(t > 0.0 && t.is_finite()) {
             return Err(bad(format!("--t-end {t}: must be > 0")));
         }
     }
+    if let Some(spec) = args.model.topology()? {
+        return crate::planetary_cmd::simulate(args, &spec, &request(args, window_s));
+    }
+    let (_, mut train) = args.model.load()?;
     let config = request(args, window_s).configure(&mut train).map_err(|e| bad(e.to_string()))?;
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
@@ -123,7 +126,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         };
         SimulationRun::new(train, config, &mut observer)
     };
-    progress.bar.finish_and_clear();
+    progress.finish();
     if let Some(w) = writer {
         w.inner.finish()?;
     }
@@ -165,7 +168,7 @@ fn report(args: &SimulateArgs, run: &SimulationRun) -> Result<()> {
 }
 
 /// Progress bar on stderr, shown only once a run has taken more than a second.
-struct Progress {
+pub(crate) struct Progress {
     bar: ProgressBar,
     start: Instant,
     t_end: f64,
@@ -173,7 +176,8 @@ struct Progress {
 }
 
 impl Progress {
-    fn new(t_end: f64) -> Self {
+    /// A hidden bar for a run to `t_end` [s].
+    pub(crate) fn new(t_end: f64) -> Self {
         let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
         if let Ok(style) =
             ProgressStyle::with_template("{spinner} simulated {msg} [{bar:40}] {percent}% eta {eta}")
@@ -181,6 +185,11 @@ impl Progress {
             bar.set_style(style);
         }
         Self { bar, start: Instant::now(), t_end, shown: false }
+    }
+
+    /// Removes the bar.
+    pub(crate) fn finish(&self) {
+        self.bar.finish_and_clear();
     }
 }
 

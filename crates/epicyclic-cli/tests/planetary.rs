@@ -79,3 +79,80 @@ fn bad_planetary_input_exits_2_naming_the_field() {
     rejected(&["run", file.to_str().expect("path")], "planet_set[1].steps[0].meshes[0].gear");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `demo-30-30-90` with a 10 µm tangential pin-hole error on planet 1, the carrier turning at
+/// 250 r/min, every mesh, bearing and support damped.
+const PIN_ERROR_CASE: [&str; 16] = [
+    "--set",
+    "planet_set[0].pin_errors_um=[{planet=1,tangential=10.0}]",
+    "--set",
+    "planet_set[0].steps[0].meshes[0].damping_ns_per_m=1e4",
+    "--set",
+    "planet_set[0].steps[0].meshes[1].damping_ns_per_m=1e4",
+    "--set",
+    "planet_set[0].bearing.radial_ns_per_m=1e3",
+    "--set",
+    "planet_set[0].bearing.tangential_ns_per_m=1e3",
+    "--set",
+    "member[0].support.radial_ns_per_m=1e3",
+    "--set",
+    "member[1].support.radial_ns_per_m=1e3",
+    "--set",
+    "member[2].support.radial_ns_per_m=1e3",
+];
+
+fn group_lsc(v: &serde_json::Value) -> Vec<(String, f64)> {
+    let stages = v["sharing"]["stages"].as_array().expect("stages");
+    stages
+        .iter()
+        .map(|s| (s["name"].as_str().expect("name").to_string(), s["lsc"].as_f64().expect("lsc")))
+        .collect()
+}
+
+/// A pin-hole error is carrier-attached, so the steady state is constant in the carrier frame
+/// (PLANETARY §6.3): `run` solves K_eff q = F0 + F_cf − Σ k e g exactly. `simulate` starts from
+/// rest (q = q̇ = 0) and integrates with HHT-α through the Coriolis and centripetal terms of the
+/// System's operators; once the start-up transient has decayed it must sit on the same state. The
+/// slowest damped mode leaves a residue measured at 2e-11 at the window start (0.2 s); 1e-9 keeps
+/// a margin of 50 and is far below the effect of the error itself (LSC − 1 ≈ 0.065).
+#[test]
+fn simulate_of_a_planetary_model_reaches_the_exact_steady_state_per_mesh_group() {
+    let base = ["--preset", "demo-30-30-90", "--format", "json"];
+    let exact = json(&[&["run"][..], &base, &PIN_ERROR_CASE].concat());
+    let simulated = json(&[&["simulate", "--initial", "zero"][..], &base, &PIN_ERROR_CASE].concat());
+    assert!(simulated["method"].as_str().expect("method").starts_with("time integration, HHT-α"));
+    assert_eq!(simulated["solver"]["stop"], "Completed");
+    assert!((simulated["carrier_speed_rpm"].as_f64().expect("speed") - 250.0).abs() < 1e-9);
+    let (a, b) = (group_lsc(&exact), group_lsc(&simulated));
+    assert_eq!(a.len(), 2, "sun and ring groups");
+    for ((name_a, x), (name_b, y)) in a.iter().zip(&b) {
+        assert_eq!(name_a, name_b);
+        assert!(*x > 1.05, "the pin error changes the sharing: {x}");
+        assert!((x - y).abs() < 1e-9, "{name_a}: exact {x} vs simulated {y}");
+    }
+}
+
+#[test]
+fn simulate_of_a_planetary_model_writes_the_time_series_and_the_summary() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-planetary-sim-{}", std::process::id()));
+    let d = dir.to_str().expect("path");
+    let o = epicyclic(&[
+        "simulate",
+        "--preset",
+        "demo-30-30-90",
+        "--t-end",
+        "0.01",
+        "--window",
+        "0:0.01",
+        "--out",
+        d,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).expect("csv");
+    assert_eq!(csv.lines().count(), 1 + 101, "header and one row per 1e-4 s step from 0 to 0.01 s");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("json"))
+            .expect("json");
+    assert_eq!(summary["samples"].as_u64(), Some(100));
+    let _ = std::fs::remove_dir_all(&dir);
+}

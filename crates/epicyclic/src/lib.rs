@@ -24,6 +24,7 @@ pub mod math;
 pub mod mesh;
 pub mod modal;
 pub mod model;
+pub mod planetary_summary;
 pub mod solve;
 pub mod study;
 pub mod summary;
@@ -31,8 +32,8 @@ pub mod validity;
 
 mod planetary;
 mod run;
-pub use planetary::PlanetaryRun;
-pub use run::{sim_config, Error, PeriodicRun, RunOptions, SimulationRun, SteadyState};
+pub use planetary::{PlanetaryRun, PlanetarySimulationRun};
+pub use run::{sim_config, sim_config_of, Error, PeriodicRun, RunOptions, SimulationRun, SteadyState};
 mod run_request;
 pub use run_request::{method_label, SimulationRequest};
 mod run_tv;

@@ -2,10 +2,13 @@
 //! [`System`] → exact periodic steady state → load sharing per mesh group (PLANETARY.md §4.3,
 //! §7).
 
+use crate::analysis::{AnalysisError, LoadSharing};
 use crate::assembly::{assemble_topology, AssemblyError, System};
 use crate::math::{is_positive_definite, symmetric_eigen, Matrix};
-use crate::model::{Topology, TopologySpec};
-use crate::run::{Error, RunOptions, SteadyState};
+use crate::model::{SimulationSettings, Topology, TopologySpec};
+use crate::run::{integrate_window, Error, RunOptions, SteadyState};
+use crate::solve::{common_period_s, Observer, RunOutcome, SimConfig, Trajectory};
+use crate::SimulationRequest;
 
 /// One exact periodic steady-state run of a topology model.
 #[derive(Debug, Clone)]
@@ -34,6 +37,69 @@ impl PlanetaryRun {
         )?;
         let steady = SteadyState::of_constant_if_static(&system, options)?;
         Ok(Self { topology, system, steady })
+    }
+}
+
+/// One time integration of a topology model (HHT-α or Dormand–Prince on the System, whose
+/// operators carry the carrier-frame terms) and its load sharing per mesh group over the window.
+#[derive(Debug, Clone)]
+pub struct PlanetarySimulationRun {
+    /// The validated model.
+    pub topology: Topology,
+    /// The assembled system (carrier-frame terms included).
+    pub system: System,
+    /// The `[simulation]` settings as run (window after the request).
+    pub settings: SimulationSettings,
+    /// The integration that was run.
+    pub config: SimConfig,
+    /// Stop reason and statistics.
+    pub outcome: RunOutcome,
+    /// Mesh forces from the window start on.
+    pub trajectory: Trajectory,
+    /// Load sharing over the window (samples with t₀ ≤ t < t₁), or why it is undefined.
+    pub sharing: Result<LoadSharing, AnalysisError>,
+}
+
+impl PlanetarySimulationRun {
+    /// Validates `spec`, applies `request` to its `[simulation]` settings (the window counts
+    /// common periods of the assembled system's rotating frames) and integrates, feeding every
+    /// sample to `observer`.
+    pub fn new(
+        spec: &TopologySpec,
+        request: &SimulationRequest,
+        observer: &mut dyn Observer,
+    ) -> Result<Self, Error> {
+        let (topology, system, settings, config) = Self::prepare(spec, request)?;
+        Self::of(topology, system, settings, config, observer)
+    }
+
+    /// The steps before the integration (for a caller that needs the system first, such as a
+    /// writer of the time series): validation, assembly, the settings and the integration the
+    /// request describes.
+    pub fn prepare(
+        spec: &TopologySpec,
+        request: &SimulationRequest,
+    ) -> Result<(Topology, System, SimulationSettings, SimConfig), Error> {
+        let topology = spec.validate()?;
+        let system = assemble_topology(&topology);
+        let mut settings = spec.simulation.settings(common_period_s(&system))?;
+        let config = request.configure_settings(&mut settings)?;
+        Ok((topology, system, settings, config))
+    }
+
+    /// Integrates an assembled topology model with `config` over `settings.window_s`. Like the
+    /// exact run, it needs an anchored train (K_eff positive definite).
+    pub fn of(
+        topology: Topology,
+        system: System,
+        settings: SimulationSettings,
+        config: SimConfig,
+        observer: &mut dyn Observer,
+    ) -> Result<Self, Error> {
+        let carrier = topology.planet_sets.first().map_or(0.0, |_| topology.carrier_speed_rad_per_s(0));
+        check_anchored(&system, carrier)?;
+        let (outcome, trajectory, sharing) = integrate_window(&system, &config, settings.window_s, observer)?;
+        Ok(Self { topology, system, settings, config, outcome, trajectory, sharing })
     }
 }
 

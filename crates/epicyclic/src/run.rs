@@ -4,7 +4,7 @@
 use crate::analysis::{AnalysisError, LoadSharing};
 use crate::assembly::{assemble, AssemblyError, System};
 use crate::model::IntegratorKind;
-use crate::model::{GearTrain, ModelError, TrainSpec};
+use crate::model::{GearTrain, ModelError, SimulationSettings, TrainSpec};
 use crate::solve::{
     simulate, IntegrationError, Method, Observer, PeriodicSolution, RunOutcome, SimConfig, SolveError,
     Trajectory,
@@ -130,7 +130,11 @@ impl SteadyState {
 /// The time-integration request that the model's `[simulation]` settings describe: integrate
 /// from 0 to the end of the load-sharing window with the chosen method.
 pub fn sim_config(train: &GearTrain) -> SimConfig {
-    let s = &train.simulation;
+    sim_config_of(&train.simulation)
+}
+
+/// [`sim_config`] of validated `[simulation]` settings (either model form).
+pub fn sim_config_of(s: &SimulationSettings) -> SimConfig {
     let method = match s.method {
         IntegratorKind::Hht => Method::Hht { dt_s: s.dt_s, alpha: s.hht_alpha },
         IntegratorKind::DormandPrince => {
@@ -168,16 +172,28 @@ impl SimulationRun {
     /// `train.simulation.window_s`.
     pub fn new(train: GearTrain, config: SimConfig, observer: &mut dyn Observer) -> Result<Self, Error> {
         let system = assemble(&train)?;
-        let (t0, t1) = train.simulation.window_s;
-        let mut trajectory = Trajectory::from_time(t0);
-        let outcome = simulate(&system, &config, &mut (&mut trajectory, observer))?;
-        let forces = (&trajectory.times_s, &trajectory.mesh_forces_n);
-        if let Some(what) = crate::validity::first_non_finite_force(&system, forces.0, forces.1) {
-            return Err(Error::NonFinite(what));
-        }
-        let sharing = window_sharing(&system, &trajectory, t1);
+        let (outcome, trajectory, sharing) =
+            integrate_window(&system, &config, train.simulation.window_s, observer)?;
         Ok(Self { train, system, config, outcome, trajectory, sharing })
     }
+}
+
+/// Integrates `system` with `config`, keeping the mesh forces from the window start `window_s.0`
+/// on (every sample also goes to `observer`), and the load sharing over the window.
+pub(crate) fn integrate_window(
+    system: &System,
+    config: &SimConfig,
+    (t0, t1): (f64, f64),
+    observer: &mut dyn Observer,
+) -> Result<(RunOutcome, Trajectory, Result<LoadSharing, AnalysisError>), Error> {
+    let mut trajectory = Trajectory::from_time(t0);
+    let outcome = simulate(system, config, &mut (&mut trajectory, observer))?;
+    let forces = (&trajectory.times_s, &trajectory.mesh_forces_n);
+    if let Some(what) = crate::validity::first_non_finite_force(system, forces.0, forces.1) {
+        return Err(Error::NonFinite(what));
+    }
+    let sharing = window_sharing(system, &trajectory, t1);
+    Ok((outcome, trajectory, sharing))
 }
 
 /// Load sharing of the samples with t < t₁ (the window's end point is excluded so that means over

@@ -3,8 +3,8 @@
 //! `simulate` flags and the Python package's `simulate(...)` keywords both become one
 //! [`SimulationRequest`], so both front ends integrate exactly the same problem.
 
-use crate::model::{GearTrain, InitialState, IntegratorKind, ModelError};
-use crate::sim_config;
+use crate::model::{GearTrain, InitialState, IntegratorKind, ModelError, SimulationSettings};
+use crate::run::sim_config_of;
 use crate::solve::{Method, SimConfig};
 
 /// Replacements for the model's `[simulation]` settings; `None` keeps the model's value.
@@ -35,21 +35,27 @@ impl SimulationRequest {
     /// time must be positive and finite and the window satisfy 0 ≤ t₀ < t₁; the solver checks the
     /// rest of the request when it starts.
     pub fn configure(&self, train: &mut GearTrain) -> Result<SimConfig, ModelError> {
+        self.configure_settings(&mut train.simulation)
+    }
+
+    /// As [`SimulationRequest::configure`], on the validated `[simulation]` settings of a model in
+    /// either form (the window is changed in place).
+    pub fn configure_settings(&self, settings: &mut SimulationSettings) -> Result<SimConfig, ModelError> {
         if let Some((t0, t1)) = self.window_s {
             if !(t0 >= 0.0 && t1 > t0) {
                 return Err(invalid("window_s", format!("({t0}, {t1}) s"), "0 ≤ t₀ < t₁"));
             }
-            train.simulation.window_s = (t0, t1);
+            settings.window_s = (t0, t1);
         }
-        let mut config = sim_config(train);
+        let mut config = sim_config_of(settings);
         self.apply(&mut config);
         if let Some(t) = self.t_end_s {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(invalid("t_end_s", format!("{t} s"), "> 0 and finite"));
             }
             config.t_end_s = t;
-            let (t0, t1) = train.simulation.window_s;
-            train.simulation.window_s = (t0.min(t), t1.min(t));
+            let (t0, t1) = settings.window_s;
+            settings.window_s = (t0.min(t), t1.min(t));
         }
         Ok(config)
     }

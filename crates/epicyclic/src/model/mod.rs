@@ -3,6 +3,7 @@
 //! Presets are data: [`preset`] returns a [`TrainSpec`]; the `paper` preset is also shipped as
 //! `examples/paper.toml` and parses to the identical model.
 
+mod document;
 pub mod kinematics;
 mod lower;
 mod number;
@@ -14,6 +15,7 @@ pub mod topology;
 mod train;
 mod validate;
 
+pub use document::{all_presets, is_topology_text, Document, ModelForm, ValidModel};
 pub use lower::lower_star;
 pub use number::{human_list, human_number};
 pub use pair::{PairKind, PairSpec};

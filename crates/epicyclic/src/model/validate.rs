@@ -602,7 +602,16 @@ fn mesh_law(stage: &str, law: &MeshLawSpec) -> Result<crate::mesh::MeshLaw, Mode
 
 impl TrainSpec {
     fn simulation_settings(&self, speed_rad_per_s: f64) -> Result<SimulationSettings, ModelError> {
-        let s = &self.simulation;
+        self.simulation.settings(self.common_period_s(speed_rad_per_s))
+    }
+}
+
+impl SimulationSpec {
+    /// The validated settings of a model whose common period is `common_period_s` [s] (the window
+    /// of `window_periods` periods from `window_start_s` unless `window_end_s` is given). A train
+    /// without a finite common period (at rest) needs `window_end_s`.
+    pub fn settings(&self, common_period_s: f64) -> Result<SimulationSettings, ModelError> {
+        let s = self;
         let t0 = non_negative("simulation.window_start_s", s.window_start_s, "s")?;
         let dt = positive("simulation.dt_s", s.dt_s, "s")?;
         let out = match s.output_dt_s {
@@ -629,10 +638,14 @@ impl TrainSpec {
                 if s.window_periods == 0 {
                     return Err(invalid("simulation.window_periods", 0, "must be at least 1"));
                 }
-                (
-                    t0 + f64::from(s.window_periods) * self.common_period_s(speed_rad_per_s),
-                    Some(s.window_periods),
-                )
+                if !common_period_s.is_finite() {
+                    return Err(invalid(
+                        "simulation.window_periods",
+                        s.window_periods,
+                        "the train has no finite common period (it is at rest): give simulation.window_end_s",
+                    ));
+                }
+                (t0 + f64::from(s.window_periods) * common_period_s, Some(s.window_periods))
             }
         };
         Ok(SimulationSettings {
@@ -647,7 +660,9 @@ impl TrainSpec {
             initial: s.initial,
         })
     }
+}
 
+impl TrainSpec {
     /// The `[contact]` section (CONTACT.md §10).
     fn contact_settings(&self) -> Result<ContactSettings, ModelError> {
         let c = &self.contact;

@@ -71,6 +71,7 @@ fn lin_parker() -> TopologySpec {
             pin_errors_um: Vec::new(),
             planet_errors: Vec::new(),
         }],
+        simulation: crate::model::SimulationSpec::default(),
     }
 }
 

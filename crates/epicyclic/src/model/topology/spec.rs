@@ -19,6 +19,10 @@ pub struct TopologySpec {
     pub member: Vec<MemberSpec>,
     /// Planet sets.
     pub planet_set: Vec<PlanetSetSpec>,
+    /// Time-integration settings (`simulate`, time-integration sweeps), as in the star form; the
+    /// window counts common periods of the train's rotating frames.
+    #[serde(default)]
+    pub simulation: crate::model::SimulationSpec,
 }
 
 /// Speed and global switches of a topology model.
