@@ -156,3 +156,64 @@ fn simulate_of_a_planetary_model_writes_the_time_series_and_the_summary() {
     assert_eq!(summary["samples"].as_u64(), Some(100));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn exported(args: &[&str], name: &str) -> serde_json::Value {
+    let file = std::env::temp_dir().join(format!("epicyclic-export-{name}-{}.json", std::process::id()));
+    let f = file.to_str().expect("path");
+    let o = epicyclic(&[&["export-system"][..], args, &["--out", f]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = serde_json::from_str(&std::fs::read_to_string(&file).expect("file")).expect("json");
+    let _ = std::fs::remove_file(&file);
+    v
+}
+
+fn matrix(v: &serde_json::Value, key: &str) -> Vec<Vec<f64>> {
+    let rows = v[key].as_array().expect("matrix");
+    rows.iter()
+        .map(|r| r.as_array().expect("row").iter().map(|x| x.as_f64().expect("number")).collect())
+        .collect()
+}
+
+/// The exported planetary system is in the carrier frame (PLANETARY §4.2): against the same train
+/// at rest, K changes by exactly −Ω_c² m on x and y of every body (all translations are
+/// carrier-frame components, B3), and C by a skew (Coriolis) term; nothing else changes. The entries are
+/// sums of a few terms of size ≤ 1e9, so 1e-6 N/m (relative 1e-15) is round-off.
+#[test]
+fn export_system_of_a_planetary_model_states_and_holds_the_frame_terms() {
+    let turning = exported(&["--preset", "demo-30-30-90"], "turning");
+    let rest = exported(&["--preset", "demo-30-30-90", "--set", "operating.input_speed_rpm=0"], "rest");
+    let w = turning["frame"]["carrier_speed_rad_per_s"].as_f64().expect("Ω_c");
+    assert!((w - 1000.0 / 4.0 * std::f64::consts::TAU / 60.0).abs() < 1e-12);
+    assert_eq!(turning["frame"]["centripetal_in"][0], "stiffness");
+    let names: Vec<String> = turning["dof_names"]
+        .as_array()
+        .expect("names")
+        .iter()
+        .map(|n| n.as_str().expect("name").into())
+        .collect();
+    let mass: Vec<f64> =
+        turning["mass"].as_array().expect("mass").iter().map(|m| m.as_f64().expect("m")).collect();
+    let (k1, k0) = (matrix(&turning, "stiffness"), matrix(&rest, "stiffness"));
+    let (c1, c0) = (matrix(&turning, "damping"), matrix(&rest, "damping"));
+    let n = names.len();
+    let mut turned = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let translational = |d: usize| names[d].starts_with('x') || names[d].starts_with('y');
+            let diag = i == j && translational(i);
+            let expected_k = if diag { -w * w * mass[i] } else { 0.0 };
+            turned += usize::from(diag);
+            assert!((k1[i][j] - k0[i][j] - expected_k).abs() < 1e-6, "K[{}][{}]", names[i], names[j]);
+            let skew = c1[i][j] - c0[i][j];
+            assert!(
+                (skew + (c1[j][i] - c0[j][i])).abs() < 1e-9,
+                "Coriolis is skew: {} {}",
+                names[i],
+                names[j]
+            );
+        }
+    }
+    assert_eq!(turned, 2 * 6, "x and y of sun, ring, carrier and three planets");
+    let star = exported(&["--preset", "paper"], "star");
+    assert!(star.get("frame").is_none(), "a star train has a fixed frame");
+}
