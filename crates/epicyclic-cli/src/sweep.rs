@@ -34,6 +34,7 @@ mod parquet_out;
 use crate::input::{InputError, ModelArgs};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use epicyclic::model::ModelForm;
 use epicyclic::study::{Axis, Grid, Sweep, SweepMethod, STATUS_FAILED};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle, TermLike};
 use std::io::Write;
@@ -177,11 +178,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
 
 /// The sweep from the arguments; every problem with them is an input error.
 fn build_sweep(args: &SweepArgs) -> Result<Sweep> {
-    let base = args.model.spec()?;
-    if let Ok(train) = base.validate() {
-        for w in &train.warnings {
-            eprintln!("warning: {w}");
-        }
+    let base = args.model.document()?;
+    if let Ok(valid) = base.validate() {
+        crate::input::print_warnings(valid.warnings());
     }
     let axes = args
         .params
@@ -371,8 +370,16 @@ impl Summary<'_> {
         for (k, p) in paths.iter().enumerate() {
             head += &format!("  {:<w$}", p, w = widths[k]);
         }
-        writeln!(out, "{head}  {:>11}  {:>11}  status", "stage 1 LSC", "stage 2 LSC")?;
+        let stage = match self.sweep.base().form() {
+            ModelForm::Star => "stage",
+            ModelForm::Topology => "group",
+        };
+        writeln!(out, "{head}  {:>11}  {:>11}  status", format!("{stage} 1 LSC"), format!("{stage} 2 LSC"))?;
+        let stages = self.sweep.layout().stages();
         let lsc = |cells: &[String], k: usize| -> String {
+            if k >= stages {
+                return "-".to_string();
+            }
             let cell = &cells[axes + 3 + k];
             cell.parse::<f64>().map_or_else(|_| "-".to_string(), |v| format!("{v:.6}"))
         };

@@ -217,3 +217,46 @@ fn export_system_of_a_planetary_model_states_and_holds_the_frame_terms() {
     let star = exported(&["--preset", "paper"], "star");
     assert!(star.get("frame").is_none(), "a star train has a fixed frame");
 }
+
+/// A sweep over the planet count of a planetary model: one row per point with the LSC of every
+/// mesh group, each bitwise the LSC `run` prints for that count (every point is solved from its
+/// own model by the same path, and the table writes the shortest text that reads back to the same
+/// bits); the same command on the same directory resumes with nothing left to compute.
+#[test]
+fn sweep_over_the_planet_count_gives_the_run_lsc_of_every_group_and_resumes() {
+    let dir = std::env::temp_dir().join(format!("epicyclic-planetary-sweep-{}", std::process::id()));
+    let d = dir.to_str().expect("path");
+    let pin = "planet_set[0].pin_errors_um=[{planet=1,tangential=10.0}]";
+    let args = [
+        "sweep",
+        "--preset",
+        "demo-30-30-90",
+        "--set",
+        pin,
+        "--param",
+        "planet_set[0].count=3,4,5",
+        "--out",
+        d,
+    ];
+    let o = epicyclic(&[&args[..], &["--progress", "never"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).expect("csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert!(header.contains(&"stage2_star5_max_lsc"), "planet columns up to N = 5: {header:?}");
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    for (line, n) in lines.zip(["3", "4", "5"]) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells[col("status")], "ok");
+        let count = format!("planet_set[0].count={n}");
+        let run =
+            json(&["run", "--preset", "demo-30-30-90", "--set", pin, "--set", &count, "--format", "json"]);
+        for (k, (_, lsc)) in group_lsc(&run).iter().enumerate() {
+            let cell: f64 = cells[col(&format!("stage{}_lsc", k + 1))].parse().expect("number");
+            assert_eq!(cell.to_bits(), lsc.to_bits(), "N = {n}, group {}", k + 1);
+        }
+    }
+    let again = epicyclic(&[&args[..], &["--progress", "never"]].concat());
+    assert!(stdout(&again).contains("3 from an earlier run, 0 computed now"), "{}", stdout(&again));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -2,7 +2,7 @@
 
 use super::axis::parse_toml_value;
 use super::{Axis, RowLayout, StudyError, SweepMethod, SweepRow};
-use crate::model::TrainSpec;
+use crate::model::{Document, TrainSpec, ValidModel};
 
 /// The Cartesian product of axes; the first axis varies slowest (see the [module docs](super)).
 #[derive(Debug, Clone, PartialEq)]
@@ -67,17 +67,18 @@ impl Grid {
 /// A parameter study: a base model, a grid of overrides and the method that solves every point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
-    base: TrainSpec,
+    base: Document,
     grid: Grid,
     method: SweepMethod,
 }
 
 impl Sweep {
-    /// A study of `grid` around `base`. Every value of every axis is applied alone to `base` first,
+    /// A study of `grid` around `base` (a star train or a topology model). Every value of every axis is applied alone to `base` first,
     /// so an unknown path or a value of the wrong type is an error here that names the path, not a
     /// failure of every point. The method is [`Sweep::default_method`] until changed with
     /// [`Sweep::with_method`].
-    pub fn new(base: TrainSpec, grid: Grid) -> Result<Self, StudyError> {
+    pub fn new(base: impl Into<Document>, grid: Grid) -> Result<Self, StudyError> {
+        let base = base.into();
         let mut variants = vec![base.clone()];
         for a in grid.axes() {
             for v in &a.values {
@@ -103,7 +104,7 @@ impl Sweep {
     }
 
     /// The base model (before the grid overrides).
-    pub fn base(&self) -> &TrainSpec {
+    pub fn base(&self) -> &Document {
         &self.base
     }
 
@@ -122,8 +123,17 @@ impl Sweep {
         self.grid.is_empty()
     }
 
-    /// The spec of point `index`: the base with the point's overrides applied in axis order.
+    /// The star-train spec of point `index` (see [`Sweep::document`]); an error for a study of a
+    /// topology model.
     pub fn spec(&self, index: usize) -> Result<TrainSpec, StudyError> {
+        match self.document(index)? {
+            Document::Star(spec) => Ok(spec),
+            Document::Topology(_) => Err(StudyError::NotStar),
+        }
+    }
+
+    /// The model of point `index`: the base with the point's overrides applied in axis order.
+    pub fn document(&self, index: usize) -> Result<Document, StudyError> {
         let point = self.point(index)?;
         point.into_iter().try_fold(self.base.clone(), |spec, (path, value)| {
             spec.with_override(path, value)
@@ -136,8 +146,8 @@ impl Sweep {
     pub fn run_point(&self, index: usize) -> Result<SweepRow, StudyError> {
         let point = self.point(index)?;
         let values = point.iter().map(|(_, v)| v.to_string()).collect();
-        let result = match self.spec(index) {
-            Ok(spec) => super::evaluate(&spec, self.method).map_err(|e| e.to_string()),
+        let result = match self.document(index) {
+            Ok(doc) => super::point::evaluate_document(&doc, self.method).map_err(|e| e.to_string()),
             Err(e) => Err(e.to_string()),
         };
         Ok(SweepRow { index, values, method: self.method, result })
@@ -145,7 +155,31 @@ impl Sweep {
 
     /// The table layout of this study's rows.
     pub fn layout(&self) -> RowLayout {
-        RowLayout::new(&self.grid, self.star_columns())
+        match &self.base {
+            Document::Star(_) => RowLayout::new(&self.grid, self.star_columns()),
+            Document::Topology(_) => {
+                let (groups, planets) = self.group_columns();
+                RowLayout::with_stages(&self.grid, groups, planets)
+            }
+        }
+    }
+
+    /// Mesh groups and planets of a topology study: the most of either among the base model and
+    /// its single-axis variants that validate (a `planet_set[0].count` axis widens the table).
+    fn group_columns(&self) -> (usize, usize) {
+        let variants = self.grid.axes().iter().flat_map(|a| a.values.iter().map(|v| (a.path.as_str(), v)));
+        let docs = std::iter::once(Ok(self.base.clone()))
+            .chain(variants.map(|(p, v)| self.base.with_override(p, v)));
+        docs.filter_map(|d| match d.ok()?.validate().ok()? {
+            ValidModel::Topology(t) => {
+                let planets = t.planet_sets.iter().map(|s| s.angles_rad.len()).max().unwrap_or(0);
+                let groups: usize =
+                    t.planet_sets.iter().flat_map(|s| &s.steps).map(|st| st.meshes.len()).sum();
+                Some((groups, planets))
+            }
+            ValidModel::Star(_) => None,
+        })
+        .fold((0, 0), |(g, p), (g1, p1)| (g.max(g1), p.max(p1)))
     }
 
     fn point(&self, index: usize) -> Result<Vec<(&str, &str)>, StudyError> {
@@ -165,14 +199,14 @@ impl Sweep {
                 })
                 .max()
                 .unwrap_or(0),
-            None => valid(i64::from(self.base.stars)).unwrap_or(0),
+            None => valid(self.base.as_star().map_or(0, |s| i64::from(s.stars))).unwrap_or(0),
         }
     }
 }
 
 /// The error of a failed override; when a range gave a float to a field that takes integers,
 /// says so.
-fn integer_hint(base: &TrainSpec, axis: &Axis, value: &str, source: crate::model::ModelError) -> StudyError {
+fn integer_hint(base: &Document, axis: &Axis, value: &str, source: crate::model::ModelError) -> StudyError {
     let integral = value.parse::<f64>().ok().filter(|v| v.fract() == 0.0 && v.abs() < 1e15);
     let takes_integer =
         integral.is_some_and(|v| base.with_override(&axis.path, &format!("{}", v as i64)).is_ok());
@@ -195,8 +229,11 @@ fn integer_hint(base: &TrainSpec, axis: &Axis, value: &str, source: crate::model
 }
 
 /// `exact` when every variant that validates is linear time-invariant, else `hht`.
-fn default_method(variants: &[TrainSpec]) -> SweepMethod {
-    let lti = variants.iter().filter_map(|s| s.validate().ok()).all(|t| t.is_linear_time_invariant());
+fn default_method(variants: &[Document]) -> SweepMethod {
+    let lti = variants.iter().filter_map(|s| s.validate().ok()).all(|t| match &t {
+        ValidModel::Star(t) => t.is_linear_time_invariant(),
+        ValidModel::Topology(_) => t.assemble().is_ok_and(|s| s.is_linear_time_invariant()),
+    });
     if lti {
         SweepMethod::Exact
     } else {

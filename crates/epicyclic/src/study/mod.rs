@@ -58,7 +58,9 @@ mod table;
 
 pub use axis::{linspace, Axis, AxisSource, ValueKind};
 pub use grid::{Grid, Sweep};
-pub use point::{evaluate, simulation_config, SweepMethod, SweepRow};
+pub use point::{
+    evaluate, evaluate_document, simulation_config, simulation_config_of, SweepMethod, SweepRow,
+};
 pub use runner::RunReport;
 pub use table::{format_float, Column, ColumnKind, RowLayout, STATUS_FAILED, STATUS_OK};
 
@@ -102,6 +104,9 @@ pub enum StudyError {
         /// Number of points.
         len: usize,
     },
+    /// [`Sweep::spec`] of a study whose base model is not a star train.
+    #[error("the study's base model is in the topology form; use Sweep::document")]
+    NotStar,
     /// A method name that is not `exact`, `hht` or `dopri5`.
     #[error("unknown method `{name}`; expected exact, hht or dopri5")]
     UnknownMethod {

@@ -2,9 +2,12 @@
 
 use super::StudyError;
 use crate::analysis::LoadSharing;
-use crate::model::{GearTrain, TrainSpec};
+use crate::model::{Document, GearTrain, SimulationSettings, TrainSpec};
 use crate::solve::{Method, NullObserver, SimConfig};
-use crate::{sim_config, Error, PeriodicRun, SimulationRun};
+use crate::{
+    sim_config, sim_config_of, Error, PeriodicRun, PlanetaryRun, PlanetarySimulationRun, RunOptions,
+    SimulationRun,
+};
 use serde::Serialize;
 
 /// How every point of a study is solved.
@@ -96,7 +99,11 @@ impl SweepRow {
 /// replaced (HHT-α with the model's Δt and α, or Dormand–Prince with its tolerances). `None` for
 /// [`SweepMethod::Exact`].
 pub fn simulation_config(train: &GearTrain, method: SweepMethod) -> Option<SimConfig> {
-    let s = &train.simulation;
+    simulation_config_of(&train.simulation, method)
+}
+
+/// [`simulation_config`] of validated `[simulation]` settings (either model form).
+pub fn simulation_config_of(s: &SimulationSettings, method: SweepMethod) -> Option<SimConfig> {
     let integrator = match method {
         SweepMethod::Exact => return None,
         SweepMethod::Hht => Method::Hht { dt_s: s.dt_s, alpha: s.hht_alpha },
@@ -104,7 +111,23 @@ pub fn simulation_config(train: &GearTrain, method: SweepMethod) -> Option<SimCo
             Method::DormandPrince { rtol: s.rtol, atol: s.atol, fixed_step_s: None, max_step_s: None }
         }
     };
-    Some(SimConfig { method: integrator, ..sim_config(train) })
+    Some(SimConfig { method: integrator, ..sim_config_of(s) })
+}
+
+/// Validates a model in either form and computes its load sharing with `method`: a topology
+/// model by [`PlanetaryRun`] (exact) or [`PlanetarySimulationRun`] (time integration with its
+/// `[simulation]` settings), a star train by [`evaluate`].
+pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadSharing, Error> {
+    let spec = match doc {
+        Document::Star(spec) => return evaluate(spec, method),
+        Document::Topology(spec) => spec,
+    };
+    if method == SweepMethod::Exact {
+        return Ok(PlanetaryRun::new(spec, RunOptions::default())?.steady.sharing);
+    }
+    let (topology, system, settings, _) = PlanetarySimulationRun::prepare(spec, &Default::default())?;
+    let config = simulation_config_of(&settings, method).unwrap_or_else(|| sim_config_of(&settings));
+    Ok(PlanetarySimulationRun::of(topology, system, settings, config, &mut NullObserver)?.sharing?)
 }
 
 /// Validates `spec` and computes its load sharing with `method`.

@@ -15,6 +15,9 @@
 //! | `stage{k}_star{i}_mean_force_n` | window mean of star i's mesh force [N] |
 //! | `error` | why a point failed (empty when `ok`) |
 //!
+//! For a model in the topology form (PLANETARY.md) a stage is a mesh group (`stage1` the first
+//! group, as `sharing.stages[]` of `epicyclic run`) and a star a planet of the set.
+//!
 //! Numbers are written as the shortest text that reads back to the same `f64` bits, so a table
 //! is a lossless and byte-for-byte deterministic record of the rows. Cells of a failed point, and
 //! of stars beyond a point's star count, are empty. No cell contains a line break.
@@ -56,6 +59,7 @@ pub struct Column {
 pub struct RowLayout {
     params: Vec<(String, ValueKind)>,
     stars: usize,
+    stages: usize,
 }
 
 /// A float as the shortest text that reads back to the same bits (`1.2649243`, `1e-7`, `NaN`).
@@ -66,8 +70,19 @@ pub fn format_float(v: f64) -> String {
 impl RowLayout {
     /// The layout for `grid`'s axes with `stars` star columns per stage and quantity.
     pub fn new(grid: &Grid, stars: usize) -> Self {
+        Self::with_stages(grid, STAGES, stars)
+    }
+
+    /// The layout for `grid`'s axes with `stages` stages (mesh groups) and `stars` star (planet)
+    /// columns per stage and quantity.
+    pub fn with_stages(grid: &Grid, stages: usize, stars: usize) -> Self {
         let params = grid.axes().iter().map(|a| (a.path.clone(), a.value_kind())).collect();
-        Self { params, stars }
+        Self { params, stars, stages }
+    }
+
+    /// Number of stages (mesh groups).
+    pub fn stages(&self) -> usize {
+        self.stages
     }
 
     /// Number of star columns per stage and quantity.
@@ -89,14 +104,14 @@ impl RowLayout {
         }
         out.push(col("method".into(), ColumnKind::Text));
         out.push(col("status".into(), ColumnKind::Text));
-        for k in 1..=STAGES {
+        for k in 1..=self.stages {
             out.push(col(format!("stage{k}_lsc"), ColumnKind::Float));
         }
-        for k in 1..=STAGES {
+        for k in 1..=self.stages {
             out.push(col(format!("stage{k}_peak_lsc"), ColumnKind::Float));
         }
         out.push(col("mean_output_torque_nm".into(), ColumnKind::Float));
-        for k in 1..=STAGES {
+        for k in 1..=self.stages {
             for quantity in ["max_lsc", "min_lsc", "mean_force_n"] {
                 for i in 1..=self.stars {
                     out.push(col(format!("stage{k}_star{i}_{quantity}"), ColumnKind::Float));
@@ -119,18 +134,18 @@ impl RowLayout {
         out.push(row.method.name().to_string());
         let status = if row.is_ok() { STATUS_OK } else { STATUS_FAILED };
         out.push(status.to_string());
-        let blank = 2 * STAGES + 1 + STAGES * 3 * self.stars;
+        let blank = 2 * self.stages + 1 + self.stages * 3 * self.stars;
         match &row.result {
             Ok(sharing) => {
                 let stage = |k: usize| sharing.stages.get(k);
-                for k in 0..STAGES {
+                for k in 0..self.stages {
                     out.push(stage(k).map_or_else(String::new, |s| format_float(s.lsc)));
                 }
-                for k in 0..STAGES {
+                for k in 0..self.stages {
                     out.push(stage(k).map_or_else(String::new, |s| format_float(s.peak_lsc)));
                 }
                 out.push(format_float(sharing.mean_output_torque_nm));
-                for k in 0..STAGES {
+                for k in 0..self.stages {
                     let empty = Vec::new();
                     let (max, min, mean) = stage(k)
                         .map_or((&empty, &empty, &empty), |s| (&s.star_max, &s.star_min, &s.mean_force_n));
