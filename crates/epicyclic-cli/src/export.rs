@@ -104,7 +104,7 @@ fn system_of(args: &ExportArgs) -> Result<Exported> {
     let period = epicyclic::solve::common_period_s(&system);
     let settings = spec
         .simulation
-        .settings(if period.is_finite() { period } else { 1.0 })
+        .settings(if period.is_finite() { period } else { 1.0 }, None)
         .map_err(|e| InputError(e.to_string()))?;
     let window = (period.is_finite() || spec.simulation.window_end_s.is_some()).then_some(settings.window_s);
     let frame = FrameOut {

@@ -82,7 +82,7 @@ impl PlanetarySimulationRun {
     ) -> Result<(Topology, System, SimulationSettings, SimConfig), Error> {
         let topology = spec.validate()?;
         let system = assemble_topology(&topology);
-        let mut settings = spec.simulation.settings(common_period_s(&system))?;
+        let mut settings = spec.simulation.settings(common_period_s(&system), None)?;
         let config = request.configure_settings(&mut settings)?;
         Ok((topology, system, settings, config))
     }

@@ -634,18 +634,27 @@ fn mesh_law(stage: &str, law: &MeshLawSpec) -> Result<crate::mesh::MeshLaw, Mode
 
 impl TrainSpec {
     fn simulation_settings(&self, speed_rad_per_s: f64) -> Result<SimulationSettings, ModelError> {
-        self.simulation.settings(self.common_period_s(speed_rad_per_s))
+        self.simulation.settings(
+            self.common_period_s(speed_rad_per_s),
+            Some(self.fastest_mesh_period_s(speed_rad_per_s)),
+        )
     }
 }
 
 impl SimulationSpec {
     /// The validated settings of a model whose common period is `common_period_s` [s] (the window
     /// of `window_periods` periods from `window_start_s` unless `window_end_s` is given). A train
-    /// without a finite common period (at rest) needs `window_end_s`.
-    pub fn settings(&self, common_period_s: f64) -> Result<SimulationSettings, ModelError> {
+    /// without a finite common period (at rest) needs `window_end_s`. `fastest_mesh_period_s` [s]
+    /// is what `steps_per_mesh_period` divides; a model form that cannot give it (`None`, the
+    /// topology form in this version) refuses that field.
+    pub fn settings(
+        &self,
+        common_period_s: f64,
+        fastest_mesh_period_s: Option<f64>,
+    ) -> Result<SimulationSettings, ModelError> {
         let s = self;
         let t0 = non_negative("simulation.window_start_s", s.window_start_s, "s")?;
-        let dt = self.step_s(speed_rad_per_s)?;
+        let dt = self.step_s(fastest_mesh_period_s)?;
         let out = match s.output_dt_s {
             Some(v) => positive("simulation.output_dt_s", v, "s")?,
             None => dt,
@@ -692,6 +701,28 @@ impl SimulationSpec {
             initial: s.initial,
         })
     }
+
+    /// The HHT step Δt [s]: `simulation.dt_s`, or with `simulation.steps_per_mesh_period` = n
+    /// the smaller of it and T_mesh,fast / n.
+    fn step_s(&self, fastest_mesh_period_s: Option<f64>) -> Result<f64, ModelError> {
+        let dt = positive("simulation.dt_s", self.dt_s, "s")?;
+        let Some(n) = self.steps_per_mesh_period else { return Ok(dt) };
+        if !(1..=MAX_STEPS_PER_MESH_PERIOD).contains(&n) {
+            return Err(invalid(
+                "simulation.steps_per_mesh_period",
+                n,
+                format!("must be a whole number of steps between 1 and {MAX_STEPS_PER_MESH_PERIOD}"),
+            ));
+        }
+        let Some(period) = fastest_mesh_period_s else {
+            return Err(invalid(
+                "simulation.steps_per_mesh_period",
+                n,
+                "is taken by star-form models only in this version: give simulation.dt_s",
+            ));
+        };
+        Ok(dt.min(period / f64::from(n)))
+    }
 }
 
 impl TrainSpec {
@@ -727,22 +758,6 @@ impl TrainSpec {
             sun_clocking_rad: finite("contact.sun_clocking_rad", c.sun_clocking_rad, "rad")?,
             dt_s: positive("contact.dt_s", c.dt_s, "s")?,
         })
-    }
-
-    /// The HHT step Δt [s]: `simulation.dt_s`, or with `simulation.steps_per_mesh_period` = n
-    /// the smaller of it and T_mesh,fast / n at the input speed Ω_I [rad/s].
-    fn step_s(&self, speed_rad_per_s: f64) -> Result<f64, ModelError> {
-        let s = &self.simulation;
-        let dt = positive("simulation.dt_s", s.dt_s, "s")?;
-        let Some(n) = s.steps_per_mesh_period else { return Ok(dt) };
-        if !(1..=MAX_STEPS_PER_MESH_PERIOD).contains(&n) {
-            return Err(invalid(
-                "simulation.steps_per_mesh_period",
-                n,
-                format!("must be a whole number of steps between 1 and {MAX_STEPS_PER_MESH_PERIOD}"),
-            ));
-        }
-        Ok(dt.min(self.fastest_mesh_period_s(speed_rad_per_s) / f64::from(n)))
     }
 
     /// The shorter of the two stages' mesh periods [s] at the input speed Ω_I [rad/s]: stage 1
