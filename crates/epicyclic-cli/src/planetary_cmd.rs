@@ -38,6 +38,7 @@ pub fn run(args: &crate::run_cmd::RunArgs, spec: &TopologySpec) -> Result<()> {
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
     let run = PlanetaryRun::of(topo, options).map_err(pipeline_error("exact periodic solution"))?;
     let report = PlanetarySummary::periodic(args.model.label(), &run);
+    crate::input::print_warnings(&report.warnings);
     let text = serde_json::to_string_pretty(&report).context("serialising the report")?;
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
@@ -104,6 +105,11 @@ fn run_table(r: &PlanetarySummary) -> String {
     for g in &sharing.stages {
         let per: Vec<String> = g.star_max.iter().map(|v| format!("{v:.6}")).collect();
         s += &format!("  group {:<12} LSC {:.7}   planets (max) {}\n", g.name, g.lsc, per.join(" "));
+    }
+    for p in r.pin_loads.unwrap_or_default() {
+        let per: Vec<String> = p.planet_max.iter().map(|v| format!("{v:.6}")).collect();
+        let label = format!("set {}", p.set);
+        s += &format!("  pins  {label:<12} LSC {:.7}   planets (max) {}\n", p.lsc, per.join(" "));
     }
     s
 }

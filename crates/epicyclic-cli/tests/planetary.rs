@@ -21,6 +21,22 @@ fn run_demo_reports_one_lsc_per_mesh_group() {
     }
 }
 
+/// Pin loads (PLANETARY §7.1) in the JSON and the table: with a 10 µm tangential pin error on
+/// planet 1 the pins share unequally, and for these simple spur planets with α_s = α_r they share
+/// as the mesh groups do (P16's dynamic tolerance 1e-5: the rotating carrier adds inertia terms).
+#[test]
+fn run_reports_pin_load_sharing() {
+    let pin = "planet_set[0].pin_errors_um=[{planet=1,tangential=10,radial=0}]";
+    let v = json(&["run", "--preset", "demo-30-30-90", "--set", pin, "--format", "json"]);
+    let pins = v["pin_loads"].as_array().expect("pin_loads");
+    assert_eq!(pins.len(), 1);
+    let lsc = pins[0]["lsc"].as_f64().expect("lsc");
+    let group = v["sharing"]["stages"][0]["lsc"].as_f64().expect("group lsc");
+    assert!(lsc > 1.01 && (lsc - group).abs() < 1e-5, "pins {lsc}, group {group}");
+    let text = stdout(&epicyclic(&["run", "--preset", "demo-30-30-90", "--set", pin]));
+    assert!(text.contains("pins  set 1"), "{text}");
+}
+
 #[test]
 fn modes_of_lin_parker_list_the_rigid_body_mode_and_the_planet_modes_for_four_planets() {
     for (set, n) in [(None, 3usize), (Some("planet_set[0].count=4"), 4)] {

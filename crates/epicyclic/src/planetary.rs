@@ -2,7 +2,7 @@
 //! [`System`] → exact periodic steady state → load sharing per mesh group (PLANETARY.md §4.3,
 //! §7).
 
-use crate::analysis::{AnalysisError, LoadSharing};
+use crate::analysis::{pin_load_sharing, AnalysisError, LoadSharing, PinLoadSharing};
 use crate::assembly::{assemble_topology, AssemblyError, System};
 use crate::math::{is_positive_definite, symmetric_eigen, Matrix};
 use crate::model::{SimulationSettings, Topology, TopologySpec};
@@ -19,6 +19,8 @@ pub struct PlanetaryRun {
     pub system: System,
     /// Steady state, samples and load sharing (one stage per mesh group).
     pub steady: SteadyState,
+    /// Pin-load sharing per planet set over the same samples (§7.1), or why it is undefined.
+    pub pin_loads: Result<Vec<PinLoadSharing>, AnalysisError>,
 }
 
 impl PlanetaryRun {
@@ -36,7 +38,8 @@ impl PlanetaryRun {
             topology.planet_sets.first().map_or(0.0, |_| topology.carrier_speed_rad_per_s(0)),
         )?;
         let steady = SteadyState::of_constant_if_static(&system, options)?;
-        Ok(Self { topology, system, steady })
+        let pin_loads = pin_load_sharing(&system, &steady.solution, &steady.times_s);
+        Ok(Self { topology, system, steady, pin_loads })
     }
 }
 

@@ -4,7 +4,7 @@
 //! the members' nominal speeds and ideal torques. The field order is the order of the JSON keys;
 //! units at this edge are r/min for speeds and N·m for torques (the keys say so).
 
-use crate::analysis::LoadSharing;
+use crate::analysis::{LoadSharing, PinLoadSharing};
 use crate::model::Topology;
 use crate::planetary::{PlanetaryRun, PlanetarySimulationRun};
 use crate::solve::RunOutcome;
@@ -41,6 +41,9 @@ pub struct PlanetarySummary<'a> {
     pub ideal_torques_n_m: Vec<(String, f64)>,
     /// Load sharing per mesh group (absent when undefined).
     pub sharing: Option<&'a LoadSharing>,
+    /// Pin-load sharing per planet set (exact periodic runs only, PLANETARY §7.1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pin_loads: Option<&'a [PinLoadSharing]>,
     /// Why the load sharing is undefined, when it is (time integration only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sharing_error: Option<String>,
@@ -107,6 +110,7 @@ impl<'a> PlanetarySummary<'a> {
                 .zip(topology.kinematics.ideal_torque_nm.iter().copied())
                 .collect(),
             sharing,
+            pin_loads: None,
             sharing_error,
             window_s: None,
             samples: None,
@@ -117,7 +121,14 @@ impl<'a> PlanetarySummary<'a> {
 
     /// The summary of an exact periodic run (`epicyclic run`).
     pub fn periodic(model: String, run: &'a PlanetaryRun) -> Self {
-        Self::new(model, EXACT_METHOD, &run.topology, run.system.dof_count(), Ok(&run.steady.sharing))
+        let mut summary =
+            Self::new(model, EXACT_METHOD, &run.topology, run.system.dof_count(), Ok(&run.steady.sharing));
+        match &run.pin_loads {
+            Ok(p) if !p.is_empty() => summary.pin_loads = Some(p),
+            Ok(_) => {}
+            Err(e) => summary.warnings.push(format!("pin-load sharing undefined: {e}")),
+        }
+        summary
     }
 
     /// The summary of a time integration with its solver statistics (`epicyclic simulate`): the

@@ -449,3 +449,36 @@ fn example_files_equal_their_presets() {
         assert_eq!(TopologySpec::from_toml_str(&text).expect("parses"), preset(name), "{path}");
     }
 }
+
+/// §7.1 group equality for pins: torsionally free simple planets with α_s = α_r (lin-parker's
+/// 24.6° on both meshes) carry a tangential pin force proportional to their mesh force in the
+/// static state, so the pin-load LSC of every planet equals its mesh-group LSC (round-off, 1e-12)
+/// under a tangential pin error, for N = 3, 4, 5 and a supported or floating sun.
+#[test]
+fn pin_load_sharing_equals_group_sharing_for_simple_planets() {
+    for (n, ks) in [(3, 1e8), (4, 1e8), (4, 0.0), (5, 1e8)] {
+        let r = run(&load_sharing_case(n, ks, 10.0));
+        let pins = r.pin_loads.as_ref().expect("defined");
+        assert_eq!(pins.len(), 1);
+        let group = &r.steady.sharing.stages[0].star_max;
+        assert!(close(&pins[0].planet_max, group, 1e-12), "N = {n}: {:?} vs {group:?}", pins[0].planet_max);
+        assert!(pins[0].mean_force_n.iter().all(|&f| f > 0.0));
+    }
+}
+
+/// Pin forces balance the carrier (moment equilibrium): with the demo train's geometrically
+/// consistent radii, Σ_n F^t_n · a equals the carrier's ideal torque 400 N·m for T_s = 100 N·m,
+/// with and without a pin error (1e-10 relative: a static solve of a well-conditioned K).
+#[test]
+fn pin_forces_carry_the_carrier_torque() {
+    for e in [0.0, 10.0] {
+        let mut spec = preset("demo-30-30-90");
+        spec.operating.input_speed_rpm = 0.0;
+        spec.planet_set[0].pin_errors_um = vec![PinErrorSpec { planet: 1, tangential: e, radial: 0.0 }];
+        let r = run(&spec);
+        let pins = r.pin_loads.as_ref().expect("defined");
+        let a = r.topology.planet_sets[0].pin_radius_m[0];
+        let torque: f64 = pins[0].mean_force_n.iter().sum::<f64>() * a;
+        assert!((torque - 400.0).abs() < 1e-10 * 400.0, "e = {e} µm: {torque}");
+    }
+}

@@ -9,6 +9,9 @@
 
 use crate::assembly::System;
 
+mod pin_load;
+pub use pin_load::{pin_load_sharing, PinLoadSharing};
+
 /// Errors of the analysis layer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnalysisError {

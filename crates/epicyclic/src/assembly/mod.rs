@@ -20,7 +20,7 @@ pub use drive::Drive;
 pub use evaluate::Evaluator;
 pub use frame::CarrierFrame;
 pub use star_train::assemble;
-pub use topology::assemble_topology;
+pub use topology::{assemble_topology, tangential_bearing_name};
 
 pub use excitation::{Harmonic, MeshError, Rotor};
 pub use sparse::SparseVector;

@@ -234,8 +234,8 @@ impl<'a> Builder<'a> {
                     let q = Some(self.planet_body[s][k][i]);
                     let (sn, cs) = set.angles_rad[i].sin_cos();
                     let a = set.pin_radius_m[i];
-                    let name =
-                        |dir: &str| format!("bearing {dir} {}", self.bodies[self.planet_body[s][k][i]].name);
+                    let body = &self.bodies[self.planet_body[s][k][i]].name;
+                    let name = |dir: &str| bearing_name(dir, body);
                     let radial = self.vector(&[(carrier, 1, cs), (carrier, 2, sn), (q, 1, -cs), (q, 2, -sn)]);
                     let tangential = self.vector(&[
                         (carrier, 1, -sn),
@@ -254,7 +254,7 @@ impl<'a> Builder<'a> {
                         b.radial.damping_ns_per_m,
                     ));
                     out.extend(Self::spring(
-                        name("tangential"),
+                        tangential_bearing_name(body),
                         ElementKind::Bearing,
                         tangential,
                         b.tangential.stiffness_n_per_m,
@@ -562,4 +562,13 @@ fn gcd(a: i64, b: i64) -> i64 {
     } else {
         gcd(b, a % b)
     }
+}
+
+fn bearing_name(direction: &str, planet_body: &str) -> String {
+    format!("bearing {direction} {planet_body}")
+}
+
+/// Name of the tangential bearing element of a planet body (what the pin-load analysis reads).
+pub fn tangential_bearing_name(planet_body: &str) -> String {
+    bearing_name("tangential", planet_body)
 }
