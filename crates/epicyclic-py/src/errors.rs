@@ -53,7 +53,10 @@ pub fn from_study(e: StudyError) -> PyErr {
     let field = match &e {
         StudyError::BadAxis { text, .. } => text.split_once('=').map(|(p, _)| p.trim().to_string()),
         StudyError::DuplicatePath { path } | StudyError::Override { path, .. } => Some(path.clone()),
-        StudyError::TooLarge | StudyError::IndexOutOfRange { .. } | StudyError::UnknownMethod { .. } => None,
+        StudyError::TooLarge
+        | StudyError::IndexOutOfRange { .. }
+        | StudyError::UnknownMethod { .. }
+        | StudyError::NotStar => None,
     };
     model_error(e.to_string(), field)
 }

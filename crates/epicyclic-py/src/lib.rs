@@ -10,6 +10,7 @@
 mod errors;
 mod model;
 mod monte_carlo;
+mod planetary;
 mod results;
 mod sweep;
 mod value;
@@ -22,6 +23,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(model::presets, m)?)?;
     m.add_function(wrap_pyfunction!(model::preset_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(model::form, m)?)?;
     m.add_function(wrap_pyfunction!(model::parse_toml, m)?)?;
     m.add_function(wrap_pyfunction!(model::parse_json, m)?)?;
     m.add_function(wrap_pyfunction!(model::to_json, m)?)?;

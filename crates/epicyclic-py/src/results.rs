@@ -3,10 +3,11 @@
 //! CLI prints with `--format json`.
 
 use crate::errors::{from_model, from_pipeline, model_error, solve_error};
-use crate::model::spec;
+use crate::model::{document, spec};
 use epicyclic::analysis::LoadSharing;
 use epicyclic::assembly::{assemble, System};
 use epicyclic::modal::ModalAnalysis;
+use epicyclic::model::Document;
 use epicyclic::model::TrainSpec;
 use epicyclic::model::{InitialState, IntegratorKind};
 use epicyclic::solve::{Flow, Observer, Sample};
@@ -31,18 +32,28 @@ fn matrix<'py>(py: Python<'py>, rows: &[Vec<f64>], cols: usize) -> PyResult<Boun
     Ok(array.into_pyarray(py))
 }
 
-fn vector<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
+/// A numpy vector.
+pub fn vector<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
     v.into_pyarray(py)
 }
 
-/// Stage × star table of a per-star quantity (stages of equal star count in this train).
+/// Stage × star table of a per-star quantity. The star train's stages have equal star counts;
+/// mesh groups of a planetary train with fewer planets than the largest group are padded with NaN.
 fn per_star<'py>(
     py: Python<'py>,
     sharing: &LoadSharing,
     pick: impl Fn(&epicyclic::analysis::StageSharing) -> &Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let rows: Vec<Vec<f64>> = sharing.stages.iter().map(|s| pick(s).clone()).collect();
-    let cols = rows.first().map_or(0, Vec::len);
+    let cols = sharing.stages.iter().map(|s| pick(s).len()).max().unwrap_or(0);
+    let rows: Vec<Vec<f64>> = sharing
+        .stages
+        .iter()
+        .map(|s| {
+            let mut row = pick(s).clone();
+            row.resize(cols, f64::NAN);
+            row
+        })
+        .collect();
     matrix(py, &rows, cols)
 }
 
@@ -72,24 +83,31 @@ fn put_names(out: &Bound<'_, PyDict>, system: &System) -> PyResult<()> {
     Ok(())
 }
 
-fn summary_json(summary: &RunSummary<'_>) -> PyResult<String> {
+/// The pretty JSON the CLI prints with `--format json`.
+pub fn summary_json<S: serde::Serialize>(summary: &S) -> PyResult<String> {
     serde_json::to_string_pretty(summary).map_err(|e| solve_error(format!("serialising the summary: {e}")))
 }
 
 /// A steady-state run as the Python layer sees it, whichever solver produced it.
-struct Steady<'a> {
-    system: &'a System,
-    sharing: &'a LoadSharing,
-    times_s: &'a [f64],
-    forces_n: &'a [Vec<f64>],
-    period_s: f64,
-    wall_time_s: f64,
+pub struct Steady<'a> {
+    /// The assembled system (stage and mesh names).
+    pub system: &'a System,
+    /// Load sharing over the period.
+    pub sharing: &'a LoadSharing,
+    /// Sample times [s].
+    pub times_s: &'a [f64],
+    /// Mesh forces at the samples [N].
+    pub forces_n: &'a [Vec<f64>],
+    /// Common period [s].
+    pub period_s: f64,
+    /// Wall-clock time of the library's run [s].
+    pub wall_time_s: f64,
 }
 
 /// The result dictionary of `run`: summary JSON, samples, names and load sharing.
-fn steady_dict<'py>(
+pub fn steady_dict<'py, S: serde::Serialize>(
     py: Python<'py>,
-    summary: &RunSummary<'_>,
+    summary: &S,
     s: &Steady<'_>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
@@ -117,6 +135,9 @@ pub fn run<'py>(
             format!("samples_per_fastest_period = {samples_per_fastest_period}: expected at least 4"),
             Some("samples_per_fastest_period".into()),
         ));
+    }
+    if let Document::Topology(topology) = document(model)? {
+        return crate::planetary::run(py, &topology, label, RunOptions { samples_per_fastest_period });
     }
     let spec = spec(model)?;
     let train = spec.validate().map_err(from_model)?;
@@ -275,9 +296,14 @@ fn simulation_dict<'py>(py: Python<'py>, label: String, run: &SimulationRun) -> 
     Ok(out)
 }
 
-/// The modal analysis of `model` (`epicyclic modes`): undamped modes lowest first.
+/// The modal analysis of `model` (`epicyclic modes`): undamped modes lowest first. A planetary
+/// (topology-form) model gives its train modes with their classes instead (see
+/// [`crate::planetary::modes`]).
 #[pyfunction]
 pub fn modes<'py>(py: Python<'py>, model: &str) -> PyResult<Bound<'py, PyDict>> {
+    if let Document::Topology(topology) = document(model)? {
+        return crate::planetary::modes(py, &topology);
+    }
     let train = spec(model)?.validate().map_err(from_model)?;
     let (system, analysis) = py.detach(|| {
         let system = assemble(&train).map_err(|e| model_error(e.to_string(), None))?;

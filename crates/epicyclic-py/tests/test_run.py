@@ -36,6 +36,8 @@ def test_every_preset_runs():
     assert {"paper", "symmetric20", "paper-compat", "adams-verification", "adams-paper"} <= set(names)
     for name in names:
         model = Model.preset(name)
+        if model.form == "topology":
+            continue  # planetary presets: tests/test_planetary.py (lin-parker-1999 has modes only)
         if model.to_dict()["stage1"]["law"]["kind"] == "Linear":
             result = epicyclic.run(model)
         else:

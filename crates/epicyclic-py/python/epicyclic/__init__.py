@@ -11,6 +11,8 @@ numbers bit for bit)::
     epicyclic.modes(model).frequencies_hz[0]
     epicyclic.sweep(model, {"stage1.drive_pressure_angle_deg": "20:34:8"})   # DataFrame
     epicyclic.monte_carlo(model, "examples/tolerances-class5.toml", samples=10_000).stages
+    planetary = epicyclic.Model.preset("lin-parker-1999").set("planet_set[0].count", 4)
+    epicyclic.modes(planetary).classes  # planetary (topology-form) models: run and modes
 
 Errors: :class:`ModelError` (a ``ValueError`` with ``.field``) for bad input,
 :class:`SolveError` (a ``RuntimeError``) for a failed solve.
@@ -21,7 +23,7 @@ from ._api import modes, run, simulate, sweep
 from ._errors import EpicyclicError, ModelError, SolveError
 from ._model import Model, presets
 from ._monte_carlo import MonteCarloResult, monte_carlo
-from ._results import LoadSharing, ModesResult, RunResult, SimulationResult
+from ._results import LoadSharing, ModesResult, RunResult, SimulationResult, TrainModesResult
 
 __version__ = _native.__version__
 
@@ -37,6 +39,7 @@ __all__ = [
     "RunResult",
     "SimulationResult",
     "ModesResult",
+    "TrainModesResult",
     "LoadSharing",
     "EpicyclicError",
     "ModelError",

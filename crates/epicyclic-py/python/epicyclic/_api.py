@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _native
 from ._model import Model, as_model
-from ._results import ModesResult, RunResult, SimulationResult
+from ._results import ModesResult, RunResult, SimulationResult, TrainModesResult
 
 __all__ = ["run", "simulate", "modes", "sweep"]
 
@@ -17,7 +17,8 @@ def run(model: ModelLike = None, *, samples_per_fastest_period: int = 200) -> Ru
     """The exact periodic steady state and its load sharing (``epicyclic run``).
 
     ``model`` is a :class:`Model`, a preset name, or ``None`` (``paper``). Linear time-invariant
-    models only. Releases the GIL. Raises :class:`ModelError` for an invalid model,
+    models only. A planetary (topology-form) model gives its load sharing per mesh group (one
+    entry of ``.lsc`` per group) and ``.summary`` is the CLI's planetary summary. Releases the GIL. Raises :class:`ModelError` for an invalid model,
     :class:`SolveError` when the solve fails."""
     m = as_model(model)
     return RunResult._from(_native.run(m.to_toml(), m.label, samples_per_fastest_period))
@@ -64,10 +65,13 @@ def simulate(
     return SimulationResult._from(d)
 
 
-def modes(model: ModelLike = None) -> ModesResult:
-    """Natural frequencies, damping, classes and shapes of the modes (``epicyclic modes``).
-    Releases the GIL."""
-    return ModesResult._from(_native.modes(as_model(model).to_toml()))
+def modes(model: ModelLike = None) -> Union[ModesResult, TrainModesResult]:
+    """Natural frequencies, damping, classes and shapes of the modes (``epicyclic modes``): a
+    :class:`ModesResult` for a star train, a :class:`TrainModesResult` (frequencies, classes,
+    multiplicities, whirl) for a planetary (topology-form) model. Releases the GIL."""
+    m = as_model(model)
+    d = _native.modes(m.to_toml())
+    return TrainModesResult._from(d) if m.form == "topology" else ModesResult._from(d)
 
 
 Grid = Mapping[str, Any]

@@ -16,8 +16,9 @@ def presets() -> Dict[str, str]:
 
 
 class Model:
-    """A two-stage star-train model: every field of the TOML model file, with the paper's values
-    as defaults. Build one with :meth:`preset`, :meth:`from_toml` or :meth:`from_dict`; change
+    """A gear-train model in either file form: the two-stage star train (every field of the TOML
+    model file, with the paper's values as defaults) or a planetary train as topology data
+    (``[[member]]`` and ``[[planet_set]]`` tables, PLANETARY.md; :attr:`form` tells which). Build one with :meth:`preset`, :meth:`from_toml` or :meth:`from_dict`; change
     fields with :meth:`set`, which takes the same dotted paths as the CLI's ``--set``.
 
     Units are those of the model file: SI except where the field name says otherwise
@@ -62,6 +63,12 @@ class Model:
         """Name in reports: the preset name, the file path, or ``"model"``."""
         return self._label
 
+    @property
+    def form(self) -> str:
+        """``"star"`` (the two-stage star train) or ``"topology"`` (a planetary train written as
+        ``[[member]]`` and ``[[planet_set]]`` tables)."""
+        return _native.form(self._toml)
+
     def to_toml(self) -> str:
         """The model as TOML text (readable by :meth:`from_toml` and the CLI)."""
         return self._toml
@@ -81,7 +88,8 @@ class Model:
     # -- changes ------------------------------------------------------------------------------
     def set(self, path: str, value: Any) -> "Model":
         """Sets the field at ``path`` (``"stage1.drive_pressure_angle_deg"``,
-        ``"errors.small_star.eccentricity_um[1]"``, ``"star_angles_deg[2]"``) to ``value`` in
+        ``"errors.small_star.eccentricity_um[1]"``, ``"star_angles_deg[2]"``; for a planetary model
+        ``"planet_set[0].count"``, ``"member[1].teeth"``) to ``value`` in
         place and returns the model (for chaining).
 
         A ``str`` is read as the CLI reads ``--set PATH=VALUE``: TOML text, or a bare string when

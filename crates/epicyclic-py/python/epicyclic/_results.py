@@ -6,12 +6,15 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["LoadSharing", "RunResult", "SimulationResult", "ModesResult"]
+__all__ = ["LoadSharing", "RunResult", "SimulationResult", "ModesResult", "TrainModesResult"]
 
 
 @dataclass(frozen=True)
 class LoadSharing:
-    """Load sharing over the analysis window (MODEL.md §7). ``S`` stages (2), ``N`` stars.
+    """Load sharing over the analysis window (MODEL.md §7). ``S`` stages (2), ``N`` stars. For a
+    planetary (topology-form) model, ``S`` is the number of mesh groups (a central gear and its
+    planets, PLANETARY.md) and ``N`` the largest planet count; a group with fewer planets has its
+    rows padded with NaN.
 
     The LSC of star *i* at time *t* is ``N F_i(t) / Σ_j F_j(t)`` over the stage's meshes; the stage
     LSC Ω_k is the largest instantaneous LSC of any star in the window."""
@@ -171,3 +174,39 @@ class ModesResult:
     @classmethod
     def _from(cls, d: Dict[str, Any]) -> "ModesResult":
         return cls(**{k: d[k] for k in cls.__dataclass_fields__})
+
+
+@dataclass(frozen=True)
+class TrainModesResult:
+    """Modes of a planetary (topology-form) model (:func:`epicyclic.modes`, the library's
+    ``modal::train_modes``, what ``epicyclic modes`` prints): n DOFs, n modes ascending,
+    rigid-body modes first at 0 Hz. At a carrier speed Ω_c ≠ 0 the frequencies are those of the
+    gyroscopic eigenproblem in the carrier frame."""
+
+    frequencies_hz: np.ndarray
+    """(n,) natural frequencies [Hz]."""
+    classes: List[str]
+    """(n,) mode class: ``rigid-body``, ``rotational``, ``translational``, ``planet``, ``mixed``
+    (PLANETARY.md §8)."""
+    multiplicities: List[int]
+    """(n,) number of modes of each mode's frequency group."""
+    groups: List[int]
+    """(n,) 0-based index of each mode's frequency group."""
+    whirls: List[Optional[str]]
+    """(n,) ``forward``/``backward`` whirl of a translational mode at Ω_c ≠ 0, else ``None``."""
+    rigid_body_modes: int
+    """Number of rigid-body (0 Hz) modes."""
+    carrier_speed_rpm: float
+    """Carrier speed of the system analysed [r/min]."""
+    max_real_part_ratio: float
+    """Largest |Re λ| / |λ| of the gyroscopic eigenvalues [-] (round-off for an undamped train)."""
+    dof_names: List[str]
+    """(n,) degree-of-freedom names."""
+    mesh_harmonics: List[Dict[str, Any]]
+    """PLANETARY §9.4: per toothed mesh group, the mode class that each mesh harmonic 1..5
+    excites (the ``mesh_harmonics`` of ``epicyclic modes --format json``)."""
+
+    @classmethod
+    def _from(cls, d: Dict[str, Any]) -> "TrainModesResult":
+        fields = {k: d[k] for k in cls.__dataclass_fields__ if k != "mesh_harmonics"}
+        return cls(**fields, mesh_harmonics=json.loads(d["mesh_harmonics_json"]))

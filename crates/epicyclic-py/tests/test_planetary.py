@@ -1,0 +1,144 @@
+"""Planetary (topology-form) models: presets, TOML, `set`, `run` and `modes` equal to the CLI.
+
+Python and the CLI call the same library code (`model::Document`, `PlanetaryRun`,
+`PlanetarySummary`, `modal::train_modes`), so the comparisons are exact: equal JSON values (serde
+prints the shortest round-trip float, so an equal parsed value means equal bits), not a tolerance."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import epicyclic
+from epicyclic import Model, ModelError
+
+ROOT = Path(__file__).resolve().parents[3]
+PLANETARY = ("lin-parker-1999", "demo-30-30-90")
+
+
+def test_planetary_presets_are_listed_beside_the_star_presets(run_cli):
+    # property: `epicyclic.presets()` is the CLI's `epicyclic presets` list, both forms
+    names = epicyclic.presets()
+    done = run_cli("presets")
+    assert done.returncode == 0, done.stderr
+    listed = [line.split()[0] for line in done.stdout.splitlines() if line.strip()]
+    assert list(names) == listed
+    for name in PLANETARY:
+        assert Model.preset(name).form == "topology"
+    assert Model.preset("paper").form == "star"
+
+
+def test_planetary_run_summary_equals_the_cli_json(cli_json):
+    # property: the whole `run --format json` summary of the planetary preset, bit for bit, and
+    # the per-group `.lsc` are the summary's `sharing.stages[].lsc`
+    for name in ("demo-30-30-90",):
+        cli = cli_json("run", "--preset", name)
+        result = epicyclic.run(Model.preset(name))
+        assert result.summary == cli, name
+        lsc = [g["lsc"] for g in cli["sharing"]["stages"]]
+        assert result.lsc.tolist() == lsc, name
+        assert result.stage_names == [g["name"] for g in cli["sharing"]["stages"]]
+        groups, planets = len(lsc), len(cli["sharing"]["stages"][0]["star_max"])
+        assert result.sharing.star_max.shape == (groups, planets)
+        assert result.mesh_forces_n.shape == (len(result.times_s), len(result.mesh_names))
+
+
+def test_planetary_summary_text_is_the_cli_stdout(run_cli):
+    # property: the native call's summary text is byte-identical to the CLI's stdout
+    done = run_cli("run", "--preset", "demo-30-30-90", "--format", "json")
+    assert done.returncode == 0, done.stderr
+    model = Model.preset("demo-30-30-90")
+    assert epicyclic._native.run(model.to_toml(), "demo-30-30-90")["summary_json"] + "\n" == done.stdout
+
+
+def test_planetary_modes_equal_the_cli_json(cli_json):
+    # property: frequencies, classes, multiplicities and whirl of every mode, the rigid-body count
+    # and the mesh-harmonic selection equal `epicyclic modes --format json` exactly
+    for name in PLANETARY:
+        cli = cli_json("modes", "--preset", name)
+        m = epicyclic.modes(Model.preset(name))
+        assert isinstance(m, epicyclic.TrainModesResult)
+        assert m.frequencies_hz.tolist() == [r["frequency_hz"] for r in cli["modes"]], name
+        assert m.classes == [r["class"] for r in cli["modes"]], name
+        assert m.multiplicities == [r["multiplicity"] for r in cli["modes"]], name
+        assert m.whirls == [r.get("whirl") for r in cli["modes"]], name
+        assert m.rigid_body_modes == cli["rigid_body_modes"]
+        assert m.carrier_speed_rpm == cli["carrier_speed_rpm"]
+        assert len(m.dof_names) == cli["dofs"] == len(m.frequencies_hz)
+        assert m.mesh_harmonics == cli.get("mesh_harmonics", [])
+
+
+def test_lin_parker_modes_have_the_published_structure():
+    # property (Lin & Parker 1999): a planar N = 3 train has rotational modes of multiplicity 1,
+    # translational modes in pairs, and here one rigid-body mode at 0 Hz first
+    m = epicyclic.modes("lin-parker-1999")
+    assert m.rigid_body_modes == 1 and m.classes[0] == "rigid-body" and m.frequencies_hz[0] == 0.0
+    for cls, mult in zip(m.classes, m.multiplicities):
+        if cls == "rotational":
+            assert mult == 1
+        if cls == "translational":
+            assert mult == 2
+    assert np.all(np.diff(m.frequencies_hz) >= 0)
+
+
+def test_set_reaches_indexed_planetary_fields_as_the_cli_set(cli_json):
+    # property: `set("planet_set[0].count", 4)` is `--set planet_set[0].count=4`: same summary
+    model = Model.preset("demo-30-30-90").set("planet_set[0].count", 4)
+    cli = cli_json("run", "--preset", "demo-30-30-90", "--set", "planet_set[0].count=4")
+    result = epicyclic.run(model)
+    assert result.summary == cli
+    assert result.sharing.star_max.shape[1] == 4
+    modes = epicyclic.modes(Model.preset("lin-parker-1999").set("planet_set[0].count", 4))
+    assert modes.frequencies_hz.tolist() == [
+        r["frequency_hz"] for r in cli_json("modes", "--preset", "lin-parker-1999", "--set", "planet_set[0].count=4")["modes"]
+    ]
+
+
+def test_planetary_toml_round_trips_and_reads_the_example_file(cli_json):
+    # property: to_toml → from_toml is the identity; the example [[member]] file reads to the
+    # model the CLI runs from it (the same summary, label = the path as given)
+    for name in PLANETARY:
+        model = Model.preset(name)
+        again = Model.from_toml(model.to_toml())
+        assert again == model and again.form == "topology"
+        assert Model.from_dict(model.to_dict()) == model
+    path = ROOT / "examples" / "demo-30-30-90.toml"
+    from_file = Model.from_toml(path)
+    assert from_file.form == "topology"
+    cli = cli_json("run", str(path))
+    assert epicyclic.run(from_file).summary == cli
+
+
+def test_planetary_bad_field_raises_model_error_naming_it(run_cli):
+    # property: the error carries the CLI's message (its stderr) and the field path
+    with pytest.raises(ModelError) as e:
+        Model.preset("demo-30-30-90").set("planet_set[0].no_such_field", 1)
+    assert e.value.field == "planet_set[0].no_such_field"
+    done = run_cli("run", "--preset", "demo-30-30-90", "--set", "planet_set[0].no_such_field=1")
+    assert done.returncode == 2
+    assert str(e.value) in done.stderr
+    bad = Model.preset("demo-30-30-90").set("planet_set[0].count", 0)
+    with pytest.raises(ModelError) as e:
+        epicyclic.run(bad)
+    done = run_cli("run", "--preset", "demo-30-30-90", "--set", "planet_set[0].count=0")
+    assert done.returncode == 2
+    assert str(e.value) in done.stderr
+    assert e.value.field is not None and "planet_set[0]" in e.value.field
+
+
+def test_an_unanchored_train_refuses_to_run_with_the_cli_message(run_cli):
+    # property: lin-parker-1999 has a free rotation; `run` raises ModelError with the CLI's
+    # message (exit code 2), as the CLI refers to `modes` for it
+    with pytest.raises(ModelError) as e:
+        epicyclic.run("lin-parker-1999")
+    done = run_cli("run", "--preset", "lin-parker-1999", "--format", "json")
+    assert done.returncode == 2
+    assert done.stderr == f"error: {e.value}\n"
+    assert "free rotation" in str(e.value)
+
+
+def test_star_only_calls_refuse_a_planetary_model_clearly():
+    # property: calls not yet exposed for planetary models raise ModelError, not a parse error
+    with pytest.raises(ModelError, match="planetary"):
+        epicyclic.simulate(Model.preset("demo-30-30-90"), t_end_s=0.01)
