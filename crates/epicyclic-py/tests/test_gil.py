@@ -7,12 +7,13 @@ import epicyclic
 
 
 def test_a_second_thread_makes_progress_during_a_long_simulate():
-    # HHT-α with Δt = 1e-5 s over 0.5 s: 50 000 steps, a few tenths of a second of Rust work
+    # HHT-α with Δt = 1e-5 s over 4 s: 400 000 steps, a few tenths of a second of Rust work (at
+    # main f79b251 the former 0.5 s, 50 000 steps, took ~0.06 s: too short for the test to tell)
     span = {}
 
     def work():
         span["start"] = time.perf_counter()
-        span["result"] = epicyclic.simulate("paper", method="hht", dt_s=1e-5, t_end_s=0.5, output_dt_s=1e-4)
+        span["result"] = epicyclic.simulate("paper", method="hht", dt_s=1e-5, t_end_s=4.0, output_dt_s=1e-3)
         span["end"] = time.perf_counter()
 
     ticks = []
@@ -29,4 +30,4 @@ def test_a_second_thread_makes_progress_during_a_long_simulate():
     margin = 0.1 * (end - start)
     inside = [t for t in ticks if start + margin < t < end - margin]
     assert len(inside) >= 10, (len(inside), end - start)
-    assert span["result"].stats["accepted_steps"] >= 50000 - 1
+    assert span["result"].stats["accepted_steps"] >= 400000 - 1
