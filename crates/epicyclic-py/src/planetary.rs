@@ -1,15 +1,16 @@
-//! `run` and `modes` of a planetary model (the topology form, PLANETARY.md): the library's
-//! `PlanetaryRun` and `modal::train_modes`, called as `epicyclic run` / `epicyclic modes` call them,
+//! `run`, `simulate` and `modes` of a planetary model (the topology form, PLANETARY.md): the
+//! library's `PlanetaryRun`, `PlanetarySimulationRun` and `modal::train_modes`, called as
+//! `epicyclic run` / `simulate` / `modes` call them,
 //! with the GIL released. The run's dictionary has the same keys as a star train's (one "stage" per
 //! mesh group); its summary is the `PlanetarySummary` the CLI prints with `--format json`.
 
 use crate::errors::{from_model, model_error, solve_error};
-use crate::results::{steady_dict, summary_json, vector, Steady};
+use crate::results::{integration_dict, steady_dict, summary_json, vector, Interrupt, Steady};
 use epicyclic::assembly::assemble_topology;
 use epicyclic::modal::{mesh_harmonic_selection, train_modes};
 use epicyclic::model::TopologySpec;
 use epicyclic::planetary_summary::PlanetarySummary;
-use epicyclic::{PlanetaryRun, RunOptions};
+use epicyclic::{PlanetaryRun, PlanetarySimulationRun, RunOptions, SimulationRequest};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::f64::consts::TAU;
@@ -51,6 +52,24 @@ pub fn run<'py>(
         wall_time_s,
     };
     steady_dict(py, &summary, &steady)
+}
+
+/// A time integration of a topology model (`epicyclic simulate`): the `[simulation]` settings
+/// replaced by `request`, Ctrl-C checked as for a star train.
+pub fn simulate<'py>(
+    py: Python<'py>,
+    spec: &TopologySpec,
+    label: String,
+    request: &SimulationRequest,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut interrupt = Interrupt::new();
+    let result = py.detach(|| PlanetarySimulationRun::new(spec, request, &mut interrupt));
+    if let Some(signal) = interrupt.error {
+        return Err(signal);
+    }
+    let run = result.map_err(|e| pipeline_error(e, "time integration"))?;
+    let summary = PlanetarySummary::simulation(label, &run);
+    integration_dict(py, &summary, &run.system, &run.trajectory, &run.sharing)
 }
 
 /// The train modes of a topology model (rigid-body modes first, at 0 Hz), their classes,

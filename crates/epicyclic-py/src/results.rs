@@ -4,13 +4,13 @@
 
 use crate::errors::{from_model, from_pipeline, model_error, solve_error};
 use crate::model::{document, spec};
-use epicyclic::analysis::LoadSharing;
+use epicyclic::analysis::{AnalysisError, LoadSharing};
 use epicyclic::assembly::{assemble, System};
 use epicyclic::modal::ModalAnalysis;
 use epicyclic::model::Document;
 use epicyclic::model::TrainSpec;
 use epicyclic::model::{InitialState, IntegratorKind};
-use epicyclic::solve::{Flow, Observer, Sample};
+use epicyclic::solve::{Flow, Observer, Sample, Trajectory};
 use epicyclic::summary::RunSummary;
 use epicyclic::{
     PeriodicRun, RunOptions, SimulationRequest, SimulationRun, TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD,
@@ -271,6 +271,9 @@ pub fn simulate<'py>(
         output_dt_s,
         initial: initial_state(initial)?,
     };
+    if let Document::Topology(topology) = document(model)? {
+        return crate::planetary::simulate(py, &topology, label, &request);
+    }
     let mut train = spec(model)?.validate().map_err(from_model)?;
     let config = request.configure(&mut train).map_err(from_model)?;
     let mut interrupt = Interrupt::new();
@@ -284,12 +287,24 @@ pub fn simulate<'py>(
 
 fn simulation_dict<'py>(py: Python<'py>, label: String, run: &SimulationRun) -> PyResult<Bound<'py, PyDict>> {
     let summary = RunSummary::simulation(label, run);
+    integration_dict(py, &summary, &run.system, &run.trajectory, &run.sharing)
+}
+
+/// The result dictionary of `simulate`: summary JSON, the trajectory, names and load sharing (or
+/// why it is undefined).
+pub fn integration_dict<'py, S: serde::Serialize>(
+    py: Python<'py>,
+    summary: &S,
+    system: &System,
+    trajectory: &Trajectory,
+    sharing: &Result<LoadSharing, AnalysisError>,
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    out.set_item("summary_json", summary_json(&summary)?)?;
-    out.set_item("times_s", vector(py, run.trajectory.times_s.clone()))?;
-    out.set_item("mesh_forces_n", matrix(py, &run.trajectory.mesh_forces_n, run.system.meshes.len())?)?;
-    put_names(&out, &run.system)?;
-    match &run.sharing {
+    out.set_item("summary_json", summary_json(summary)?)?;
+    out.set_item("times_s", vector(py, trajectory.times_s.clone()))?;
+    out.set_item("mesh_forces_n", matrix(py, &trajectory.mesh_forces_n, system.meshes.len())?)?;
+    put_names(&out, system)?;
+    match sharing {
         Ok(sharing) => put_sharing(py, &out, sharing)?,
         Err(e) => out.set_item("sharing_error", e.to_string())?,
     }

@@ -138,7 +138,29 @@ def test_an_unanchored_train_refuses_to_run_with_the_cli_message(run_cli):
     assert "free rotation" in str(e.value)
 
 
+def test_planetary_simulate_equals_the_cli_json(cli_json):
+    # property: the same PlanetarySimulationRun behind both front ends: the whole summary (load
+    # sharing per group, solver statistics) equals `simulate --format json` apart from the
+    # wall-clock time, for HHT-α and Dormand–Prince
+    for args, flags in (
+        (dict(), ()),
+        (dict(method="dopri5", t_end_s=0.3), ("--method", "dopri5", "--t-end", "0.3")),
+    ):
+        r = epicyclic.simulate("demo-30-30-90", **args)
+        cli = cli_json("simulate", "--preset", "demo-30-30-90", *flags)
+        r.summary["solver"]["stats"].pop("wall_time_s")
+        cli["solver"]["stats"].pop("wall_time_s")
+        assert r.summary == cli, flags
+        assert r.stop == "Completed" and r.stats["accepted_steps"] > 0
+        # the explicit dopri5 run's short window has a transient with a negative total mesh
+        # force: load sharing undefined, and said so in the same words by both front ends
+        assert r.sharing_error == cli.get("sharing_error")
+        if cli["sharing"] is not None:
+            assert r.lsc.tolist() == [g["lsc"] for g in cli["sharing"]["stages"]]
+        assert r.mesh_forces_n.shape == (len(r.times_s), len(r.mesh_names))
+
+
 def test_star_only_calls_refuse_a_planetary_model_clearly():
     # property: calls not yet exposed for planetary models raise ModelError, not a parse error
     with pytest.raises(ModelError, match="planetary"):
-        epicyclic.simulate(Model.preset("demo-30-30-90"), t_end_s=0.01)
+        epicyclic.sweep(Model.preset("demo-30-30-90"), {"planet_set[0].count": [3, 4]})

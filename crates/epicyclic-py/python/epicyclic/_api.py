@@ -46,6 +46,9 @@ def simulate(
     (the window is clipped to it); ``window_s`` load-sharing window (t₀, t₁) [s];
     ``output_dt_s`` output interval [s]; ``initial``: ``"static"`` or ``"zero"``.
 
+    A planetary (topology-form) model is integrated in the carrier frame with its load sharing
+    per mesh group; ``.summary`` is the CLI's planetary summary.
+
     Releases the GIL; Ctrl-C stops the integration and raises ``KeyboardInterrupt``.
     Raises :class:`ModelError` for bad input, :class:`SolveError` when the integration fails."""
     m = as_model(model)
