@@ -387,7 +387,7 @@ pub fn grid_points<'py>(py: Python<'py>, model: &str, grid: &Bound<'py, PyDict>)
             let point = sweep.grid().point(i).unwrap_or_default();
             let overrides = point.into_iter().map(|(p, v)| (p.to_string(), v.to_string())).collect();
             let text =
-                sweep.spec(i).map_err(crate::errors::from_study)?.to_toml_string().map_err(from_model)?;
+                sweep.document(i).map_err(crate::errors::from_study)?.to_toml_string().map_err(from_model)?;
             Ok((overrides, text))
         })
         .collect()

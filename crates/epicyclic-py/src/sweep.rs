@@ -4,7 +4,7 @@
 //! the table's shortest round-trip text are bitwise the library's), as typed columns.
 
 use crate::errors::{from_study, model_error};
-use crate::model::spec;
+use crate::model::document;
 use crate::results::{Interrupt, SIGNAL_INTERVAL};
 use crate::value::toml_text;
 use epicyclic::study::{Axis, ColumnKind, Grid, Sweep, SweepMethod, SweepRow};
@@ -40,7 +40,7 @@ pub(crate) fn build(
         .map(|(path, values)| axis(&path.cast::<PyString>()?.to_cow()?, &values))
         .collect::<PyResult<Vec<_>>>()?;
     let method = method.map(|name| name.parse::<SweepMethod>().map_err(from_study)).transpose()?;
-    let base = spec(model)?;
+    let base = document(model)?;
     let sweep = py.detach(|| Sweep::new(base, Grid::new(axes)?)).map_err(from_study)?;
     Ok(match method {
         Some(m) => sweep.with_method(m),

@@ -1,10 +1,11 @@
-"""Planetary (topology-form) models: presets, TOML, `set`, `run` and `modes` equal to the CLI.
+"""Planetary (topology-form) models: presets, TOML, `set`, `run`, `simulate`, `modes` and
+`sweep` equal to the CLI.
 
 Python and the CLI call the same library code (`model::Document`, `PlanetaryRun`,
-`PlanetarySummary`, `modal::train_modes`), so the comparisons are exact: equal JSON values (serde
+`PlanetarySimulationRun`, `PlanetarySummary`, `modal::train_modes`, `study::Sweep`), so the comparisons are exact: equal JSON values (serde
 prints the shortest round-trip float, so an equal parsed value means equal bits), not a tolerance."""
 
-import json
+import csv
 from pathlib import Path
 
 import numpy as np
@@ -160,7 +161,31 @@ def test_planetary_simulate_equals_the_cli_json(cli_json):
         assert r.mesh_forces_n.shape == (len(r.times_s), len(r.mesh_names))
 
 
+def test_planetary_sweep_equals_cli_sweep_row_for_row(run_cli, tmp_path):
+    # property: the library's Sweep over a topology model, in one call: every cell of the CLI's
+    # sweep.csv (floats bit for bit; groups with fewer planets have empty cells) for a grid that
+    # changes the planet count and the speed
+    from test_sweep import _same
+
+    grid = {"planet_set[0].count": "3,4,5", "operating.input_speed_rpm": "500:1500:2"}
+    args = ["sweep", "--preset", "demo-30-30-90", "--threads", "2", "--progress", "never", "--out", str(tmp_path)]
+    for path, values in grid.items():
+        args += ["--param", f"{path}={values}"]
+    done = run_cli(*args)
+    assert done.returncode == 0, done.stderr
+    with open(tmp_path / "sweep.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    table = epicyclic.sweep("demo-30-30-90", grid, threads=2, as_frame=False)
+    assert list(table) == header
+    assert len(body) == 6 and all(len(table[c]) == 6 for c in header)
+    for r, row in enumerate(body):
+        for c, name in enumerate(header):
+            assert _same(row[c], table[name][r]), (r, name, row[c], table[name][r])
+
+
 def test_star_only_calls_refuse_a_planetary_model_clearly():
-    # property: calls not yet exposed for planetary models raise ModelError, not a parse error
+    # property: the Monte Carlo, not yet exposed for planetary models, raises ModelError saying
+    # so, not a parse error of the star form
     with pytest.raises(ModelError, match="planetary"):
-        epicyclic.sweep(Model.preset("demo-30-30-90"), {"planet_set[0].count": [3, 4]})
+        epicyclic.monte_carlo(Model.preset("demo-30-30-90"), str(ROOT / "examples" / "tolerances-class5.toml"), samples=4)
