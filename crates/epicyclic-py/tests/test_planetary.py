@@ -5,7 +5,6 @@ Python and the CLI call the same library code (`model::Document`, `PlanetaryRun`
 `PlanetarySimulationRun`, `PlanetarySummary`, `modal::train_modes`, `study::Sweep`), so the comparisons are exact: equal JSON values (serde
 prints the shortest round-trip float, so an equal parsed value means equal bits), not a tolerance."""
 
-import csv
 from pathlib import Path
 
 import numpy as np
@@ -165,23 +164,10 @@ def test_planetary_sweep_equals_cli_sweep_row_for_row(run_cli, tmp_path):
     # property: the library's Sweep over a topology model, in one call: every cell of the CLI's
     # sweep.csv (floats bit for bit; groups with fewer planets have empty cells) for a grid that
     # changes the planet count and the speed
-    from test_sweep import _same
+    from test_sweep import assert_sweep_is_the_cli_sweep
 
     grid = {"planet_set[0].count": "3,4,5", "operating.input_speed_rpm": "500:1500:2"}
-    args = ["sweep", "--preset", "demo-30-30-90", "--threads", "2", "--progress", "never", "--out", str(tmp_path)]
-    for path, values in grid.items():
-        args += ["--param", f"{path}={values}"]
-    done = run_cli(*args)
-    assert done.returncode == 0, done.stderr
-    with open(tmp_path / "sweep.csv", newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    table = epicyclic.sweep("demo-30-30-90", grid, threads=2, as_frame=False)
-    assert list(table) == header
-    assert len(body) == 6 and all(len(table[c]) == 6 for c in header)
-    for r, row in enumerate(body):
-        for c, name in enumerate(header):
-            assert _same(row[c], table[name][r]), (r, name, row[c], table[name][r])
+    assert_sweep_is_the_cli_sweep(run_cli, tmp_path, "demo-30-30-90", grid, 6)
 
 
 def test_star_only_calls_refuse_a_planetary_model_clearly():

@@ -22,21 +22,27 @@ def _same(cell: str, value) -> bool:
     return cell == str(value)
 
 
-def test_sweep_equals_cli_sweep_row_for_row(run_cli, tmp_path):
-    args = ["sweep", "--threads", "2", "--progress", "never", "--out", str(tmp_path)]
-    for path, values in GRID.items():
+def assert_sweep_is_the_cli_sweep(run_cli, out_dir, preset: str, grid, points: int) -> None:
+    """`epicyclic.sweep(preset, grid)` against `epicyclic sweep --preset PRESET`'s sweep.csv:
+    the same columns, `points` rows, every cell equal (see `_same`)."""
+    args = ["sweep", "--preset", preset, "--threads", "2", "--progress", "never", "--out", str(out_dir)]
+    for path, values in grid.items():
         args += ["--param", f"{path}={values}"]
     done = run_cli(*args)
     assert done.returncode == 0, done.stderr
-    with open(tmp_path / "sweep.csv", newline="") as f:
+    with open(out_dir / "sweep.csv", newline="") as f:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
-    table = epicyclic.sweep("paper", GRID, threads=2, as_frame=False)
+    table = epicyclic.sweep(preset, grid, threads=2, as_frame=False)
     assert list(table) == header
-    assert len(body) == 16 and all(len(table[c]) == 16 for c in header)
+    assert len(body) == points and all(len(table[c]) == points for c in header)
     for r, row in enumerate(body):
         for c, name in enumerate(header):
             assert _same(row[c], table[name][r]), (r, name, row[c], table[name][r])
+
+
+def test_sweep_equals_cli_sweep_row_for_row(run_cli, tmp_path):
+    assert_sweep_is_the_cli_sweep(run_cli, tmp_path, "paper", GRID, 16)
 
 
 def _column_bytes(table, name, rows=slice(None)):
