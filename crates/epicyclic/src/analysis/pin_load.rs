@@ -76,7 +76,7 @@ pub fn pin_load_sharing(
                 })
                 .collect();
             let total: f64 = forces.iter().sum();
-            if !(total.abs() > 0.0) || !total.is_finite() {
+            if total == 0.0 || !total.is_finite() {
                 return Err(AnalysisError::UndefinedLsc {
                     stage: format!("the pins of planet set {}", s + 1),
                     t_s: t,
