@@ -104,6 +104,22 @@ fn pieces(mc: &MonteCarlo, range: &Range<u64>) -> Vec<Range<u64>> {
     out
 }
 
+/// Largest design-point index that fits the high 24 bits of the stream word.
+const MAX_DESIGN_POINT: u32 = (1 << 24) - 1;
+
+/// The stream word of the main sample: the common stream, or with a design point its index in
+/// the high 24 bits above the library's 8-bit stream id (MONTECARLO.md §5.1, §6).
+fn main_stream(design_point: Option<u32>) -> PyResult<u32> {
+    match design_point {
+        None => Ok(stream::MAIN),
+        Some(p) if p <= MAX_DESIGN_POINT => Ok(p << 8 | stream::MAIN),
+        Some(p) => Err(model_error(
+            format!("design_point = {p}: expected at most {MAX_DESIGN_POINT} (24 bits of the stream word)"),
+            Some("design_point".into()),
+        )),
+    }
+}
+
 /// Evaluates the samples `range` on `pool` (in parallel over the library's chunks) and returns
 /// them in sample order. The calling thread (Python's main thread, where signal handlers run)
 /// watches: every [`SIGNAL_INTERVAL`] it checks for Ctrl-C and reports progress; a
@@ -114,6 +130,7 @@ fn evaluate(
     range: Range<u64>,
     pool: &rayon::ThreadPool,
     progress: Option<&Py<PyAny>>,
+    stream: u32,
 ) -> PyResult<Records> {
     let pieces = pieces(mc, &range);
     let total = range.end - range.start;
@@ -130,7 +147,7 @@ fn evaluate(
                             if stop.load(Ordering::Relaxed) {
                                 return None;
                             }
-                            let records = mc.records(r.clone(), stream::MAIN);
+                            let records = mc.records(r.clone(), stream);
                             let _ = tx.send(records.rows() as u64);
                             Some(records)
                         })
@@ -263,10 +280,12 @@ fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
 /// only the samples `start ≤ index < stop` are evaluated and no summary is made. Returns
 /// `{"columns": [(name, kind, array)], "summary": JSON text or None, "samples": n, "seed": s,
 /// "chunk_size": B}`. `progress(done, total)` is called at most every 0.1 s; Ctrl-C raises
-/// `KeyboardInterrupt`.
+/// `KeyboardInterrupt`. `design_point`: the index of a design point whose draws must be
+/// independent of the other points' (MONTECARLO.md §6 `independent_streams`: the index in the
+/// high 24 bits of the counter's stream word); `None` is the common stream of every point.
 #[pyfunction]
 #[pyo3(signature = (model, tolerances, tolerances_json=false, origin=None, samples=None, seed=None,
-    chunk_size=None, threads=None, indices=None, records=true, progress=None))]
+    chunk_size=None, threads=None, indices=None, records=true, progress=None, design_point=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo<'py>(
     py: Python<'py>,
@@ -281,7 +300,9 @@ pub fn monte_carlo<'py>(
     indices: Option<(u64, u64)>,
     records: bool,
     progress: Option<Py<PyAny>>,
+    design_point: Option<u32>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let stream = main_stream(design_point)?;
     let tol = self::tolerances(tolerances, tolerances_json, origin)?;
     let (train, mc) = py.detach(|| study(model, tol, Overrides { samples, seed, chunk_size }))?;
     let n = mc.model.settings.samples;
@@ -298,7 +319,7 @@ pub fn monte_carlo<'py>(
         }
     };
     let pool = pool(threads)?;
-    let all = evaluate(py, &mc, range, &pool, progress.as_ref())?;
+    let all = evaluate(py, &mc, range, &pool, progress.as_ref(), stream)?;
     let out = PyDict::new(py);
     let summary = match indices {
         None => Some(py.detach(|| summary_json(&train, &mc, &all))?),

@@ -95,6 +95,31 @@ def test_monte_carlo_grid_equals_one_machine_runs_and_resumes(tmp_path):
     assert info.value.field == "monte_carlo.quantiles[0]" and not (tmp_path / "x").exists()
 
 
+def test_independent_streams_give_each_point_its_own_draws(tmp_path):
+    # MONTECARLO §6: with independent_streams the point index sits in the high bits of the stream
+    # word. Two points with the SAME model (an axis that does not enter a Monte Carlo study: the
+    # tolerances draw the errors) then differ only by their draws; point 0 keeps the common
+    # stream (index 0), and point P's records are those of monte_carlo(..., design_point=P).
+    grid = {"errors.ring.eccentricity_um": [0.0, 5.0]}
+    distributed.monte_carlo_grid(
+        "paper", TOLERANCES, grid, samples=800, seed=3, out=tmp_path, chunk=500, independent_streams=True
+    )
+    common = epicyclic.monte_carlo("paper", TOLERANCES, samples=800, seed=3)
+    own = epicyclic.monte_carlo("paper", TOLERANCES, samples=800, seed=3, design_point=1)
+    assert distributed.point_records(tmp_path, 0).equals(common.records)
+    assert distributed.point_records(tmp_path, 1).equals(own.records)
+    assert not own.records["lsc_stage1"].equals(common.records["lsc_stage1"])
+    table = distributed.aggregate(tmp_path)
+    assert json.loads(table["summary"][1]) == own.summary
+    assert json.loads((tmp_path / "study.json").read_text())["independent_streams"] is True
+    with pytest.raises(ModelError) as info:  # the common-stream study is another study
+        distributed.monte_carlo_grid("paper", TOLERANCES, grid, samples=800, seed=3, out=tmp_path, chunk=500)
+    assert info.value.field == "out"
+    with pytest.raises(ModelError) as info:  # 24 bits of the stream word
+        epicyclic.monte_carlo("paper", TOLERANCES, samples=10, seed=3, design_point=1 << 24)
+    assert info.value.field == "design_point"
+
+
 def test_monte_carlo_grid_over_tolerance_fields(tmp_path):
     # tolerance classes × a model field: the tolerance axis sets the tolerance file's field
     class5 = TOLERANCES.with_name("tolerances-class5.toml")

@@ -100,6 +100,7 @@ def monte_carlo(
     records: bool = True,
     progress: Union[bool, Callable[[int, int], Any], None] = None,
     as_frame: Optional[bool] = None,
+    design_point: Optional[int] = None,
 ) -> MonteCarloResult:
     """The tolerance Monte Carlo of the load-sharing coefficient (``epicyclic mc``,
     MONTECARLO.md): each sample draws every error source from the tolerances, evaluates the
@@ -115,6 +116,9 @@ def monte_carlo(
     samples ``start ≤ index < stop`` (no summary then); ``records=False`` keeps only the
     summary. ``progress``: ``True`` for a tqdm bar or a callable ``f(done, total)``, called at most
     every 0.1 s. Releases the GIL; Ctrl-C stops the study (``KeyboardInterrupt``).
+    ``design_point``: draw from the independent stream of this design-point index (MONTECARLO.md
+    §6 ``independent_streams``, as :func:`epicyclic.distributed.monte_carlo_grid` does with
+    ``independent_streams=True``); ``None`` (default) is the common stream every point shares.
 
     Raises :class:`ModelError` naming the field for a bad model or tolerance (the CLI's message),
     or when the model is not linear and time-invariant."""
@@ -134,6 +138,7 @@ def monte_carlo(
             indices=None if indices is None else (int(indices[0]), int(indices[1])),
             records=records,
             progress=callback,
+            design_point=design_point,
         )
     finally:
         close()

@@ -49,6 +49,7 @@ def monte_carlo(
     indices: Optional[Tuple[int, int]] = None,
     records: bool = True,
     progress: Optional[Callable[[int, int], Any]] = None,
+    design_point: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 def mc_summary(
     model: str,

@@ -185,11 +185,20 @@ def load(out: Union[str, "os.PathLike[str]"], use_dask: bool = False):
 
 
 def mc_chunk(
-    model_toml: str, tolerances_json: str, samples: int, seed: int, start: int, stop: int, path: str, threads: Optional[int] = None
+    model_toml: str,
+    tolerances_json: str,
+    samples: int,
+    seed: int,
+    start: int,
+    stop: int,
+    path: str,
+    threads: Optional[int] = None,
+    design_point: Optional[int] = None,
 ) -> str:
     """One task: the records of samples ``start ≤ index < stop`` of one grid point's Monte Carlo
     study into the Parquet file ``path`` (skipped when it exists). Pure: the file depends only on
-    the arguments (a sample is a function of the study, the seed and its index)."""
+    the arguments (a sample is a function of the study, the seed, its index and, with independent
+    streams, the design point's index)."""
     target = Path(path)
     if target.exists():
         return path
@@ -199,7 +208,14 @@ def mc_chunk(
     from ._monte_carlo import monte_carlo
 
     result = monte_carlo(
-        Model(model_toml), json.loads(tolerances_json), samples=samples, seed=seed, indices=(start, stop), threads=threads, as_frame=False
+        Model(model_toml),
+        json.loads(tolerances_json),
+        samples=samples,
+        seed=seed,
+        indices=(start, stop),
+        threads=threads,
+        as_frame=False,
+        design_point=design_point,
     )
     arrow = pa.table(result.records)
     _write_atomic(target, lambda tmp: pq.write_table(arrow, tmp, compression="zstd"))
@@ -250,8 +266,10 @@ def _mc_points(model_toml: str, tolerances: str, grid: Dict[str, Any]) -> List[T
     return points
 
 
-def _mc_definition(model: Model, tolerances: str, grid: Dict[str, Any], samples: int, seed: int, chunk: int, points) -> Dict[str, Any]:
-    return {
+def _mc_definition(
+    model: Model, tolerances: str, grid: Dict[str, Any], samples: int, seed: int, chunk: int, points, independent: bool
+) -> Dict[str, Any]:
+    definition = {
         "kind": "monte_carlo_grid",
         "model": model.to_toml(),
         "tolerances": json.loads(tolerances),
@@ -262,6 +280,9 @@ def _mc_definition(model: Model, tolerances: str, grid: Dict[str, Any], samples:
         "points": [overrides for overrides, _, _ in points],
         "layout": "point=P/chunk=C.parquet",
     }
+    if independent:  # written only when set, so a common-stream study's definition is unchanged
+        definition["independent_streams"] = True
+    return definition
 
 
 def monte_carlo_grid(
@@ -274,6 +295,7 @@ def monte_carlo_grid(
     out: Union[str, "os.PathLike[str]"] = "study",
     chunk: int = 32_768,
     threads: Optional[int] = None,
+    independent_streams: bool = False,
 ) -> List[str]:
     """A grid of tolerance Monte Carlo studies (MONTECARLO.md §6): at every point of ``grid``
     (``{path: values}``, first key slowest: model fields as for :func:`epicyclic.sweep`, or
@@ -289,6 +311,10 @@ def monte_carlo_grid(
     records are bitwise those of ``epicyclic.monte_carlo`` at the point, whatever the chunking,
     the workers and the threads, so the files are byte-identical with ``client=None`` and on any
     cluster. Existing files are skipped: call again with the same arguments to resume.
+    ``independent_streams=True`` gives every point its own random stream instead (MONTECARLO.md
+    §6: the point index in the high bits of the counter's stream word), for points that must be
+    statistically independent; point P's records are then those of
+    ``epicyclic.monte_carlo(..., design_point=P)``.
     :func:`aggregate` turns the files into one table of per-point summaries."""
     if chunk < 1:
         raise ModelError(f"chunk = {chunk}: expected at least 1 sample per chunk", "chunk")
@@ -305,9 +331,19 @@ def monte_carlo_grid(
     for _, text, point_tol in points:
         _native.monte_carlo(text, point_tol, tolerances_json=True, samples=samples, seed=seed, indices=(0, 0))
     root = Path(out)
-    _claim(root, _mc_definition(m, tol, plain, samples, seed, chunk, points))
+    _claim(root, _mc_definition(m, tol, plain, samples, seed, chunk, points, independent_streams))
     tasks = [
-        (text, point_tol, samples, seed, c * chunk, min((c + 1) * chunk, samples), str(root / f"point={p}" / _chunk_name(c)), threads)
+        (
+            text,
+            point_tol,
+            samples,
+            seed,
+            c * chunk,
+            min((c + 1) * chunk, samples),
+            str(root / f"point={p}" / _chunk_name(c)),
+            threads,
+            p if independent_streams else None,
+        )
         for p, (_, text, point_tol) in enumerate(points)
         for c in range(-(-samples // chunk))
     ]
