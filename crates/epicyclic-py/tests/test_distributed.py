@@ -118,6 +118,9 @@ def test_independent_streams_give_each_point_its_own_draws(tmp_path):
     with pytest.raises(ModelError) as info:  # 24 bits of the stream word
         epicyclic.monte_carlo("paper", TOLERANCES, samples=10, seed=3, design_point=1 << 24)
     assert info.value.field == "design_point"
+    with pytest.raises(ModelError) as info:  # a negative index is refused the same way
+        epicyclic.monte_carlo("paper", TOLERANCES, samples=10, seed=3, design_point=-1)
+    assert info.value.field == "design_point" and "-1" in str(info.value)
 
 
 def test_monte_carlo_grid_over_tolerance_fields(tmp_path):

@@ -9,6 +9,7 @@ import numpy as np
 
 from . import _native
 from ._api import _progress, _table
+from ._errors import ModelError
 from ._model import Model, as_model
 
 __all__ = ["monte_carlo", "MonteCarloResult", "Tolerances"]
@@ -122,6 +123,11 @@ def monte_carlo(
 
     Raises :class:`ModelError` naming the field for a bad model or tolerance (the CLI's message),
     or when the model is not linear and time-invariant."""
+    if design_point is not None and not (isinstance(design_point, int) and 0 <= design_point < 1 << 24):
+        raise ModelError(
+            f"design_point = {design_point!r}: expected a whole number from 0 to {(1 << 24) - 1} (24 bits of the stream word)",
+            "design_point",
+        )
     m = as_model(model)
     text, is_json, origin = _tolerance_source(tolerances)
     callback, close = _progress(progress)

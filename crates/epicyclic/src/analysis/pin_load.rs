@@ -62,19 +62,18 @@ pub fn pin_load_sharing(
         }
         let count = planets.len();
         let (mut max, mut min, mut sum) = (vec![f64::MIN; count], vec![f64::MAX; count], vec![0.0; count]);
+        let mut forces = Vec::with_capacity(count);
         for &t in times_s {
             solution.state_into(t, &mut q, &mut v);
-            let forces: Vec<f64> = planets
-                .iter()
-                .map(|els| {
-                    els.iter()
-                        .map(|&e| {
-                            let el = &system.elements[e];
-                            el.stiffness_n_per_m * el.g.dot(&q) + el.damping_ns_per_m * el.g.dot(&v)
-                        })
-                        .sum()
-                })
-                .collect();
+            forces.clear();
+            forces.extend(planets.iter().map(|els| {
+                els.iter()
+                    .map(|&e| {
+                        let el = &system.elements[e];
+                        el.stiffness_n_per_m * el.g.dot(&q) + el.damping_ns_per_m * el.g.dot(&v)
+                    })
+                    .sum::<f64>()
+            }));
             let total: f64 = forces.iter().sum();
             if total == 0.0 || !total.is_finite() {
                 return Err(AnalysisError::UndefinedLsc {
