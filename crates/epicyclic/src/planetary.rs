@@ -122,7 +122,7 @@ pub(crate) fn free_rotations(system: &System, k: &Matrix) -> usize {
     ev.iter().filter(|&&v| v.abs() <= 1e-10 * top).count()
 }
 
-fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
+pub(crate) fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
     let r = free_rotations(system, &system.stiffness_at_rest());
     if r > 0 {
         let hint = format!(

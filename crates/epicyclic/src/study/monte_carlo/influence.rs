@@ -39,6 +39,25 @@ pub enum InfluenceError {
     /// A source's body is not in the system.
     #[error("source {0} has no body in the assembled system")]
     MissingBody(String),
+    /// The exact periodic solve of a planetary train fails.
+    #[error("the exact periodic solve fails: {0}")]
+    Solve(String),
+    /// A rotor's speed is too high a multiple of the common base frequency to grid.
+    #[error(
+        "rotor {rotor} turns at {ratio} of the input speed relative to the carrier, harmonic {harmonic} of the \
+         common base frequency: Monte Carlo grids harmonics up to {limit} (n_t = 8 n_max points per period); \
+         tooth counts with common factors give a higher base frequency"
+    )]
+    Harmonics {
+        /// Rotor name.
+        rotor: String,
+        /// Its speed ratio relative to the carrier, as a fraction of the input speed.
+        ratio: String,
+        /// Its harmonic number n of Ω₀.
+        harmonic: i64,
+        /// The largest accepted.
+        limit: u32,
+    },
 }
 
 /// The influence of one source on every mesh.
@@ -80,6 +99,18 @@ pub struct InfluenceMap {
     pub absorbed: Vec<(String, f64)>,
     /// Fundamental Ω₀ [rad/s] (signed with the input speed): θ = Ω₀ t.
     pub fundamental_rad_per_s: f64,
+}
+
+/// One source's solved influence before the map is put together.
+pub(super) struct Solved {
+    /// The source.
+    pub(super) source: Source,
+    /// Signed harmonic number n_j of Ω₀.
+    pub(super) harmonic: i64,
+    /// ψ_mj per mesh (re, im).
+    pub(super) projection: Vec<(f64, f64)>,
+    /// H_mj per mesh (re, im).
+    pub(super) influence: Vec<(f64, f64)>,
 }
 
 /// A source column counts as absorbed when its largest |H_mj| is below this fraction of the
@@ -149,6 +180,7 @@ fn system_body(system: &System, s: &Source) -> Option<usize> {
         GearKind::Sun => BodyRole::Sun,
         GearKind::SmallStar => BodyRole::SmallStar(s.body.star),
         GearKind::LargeStar => BodyRole::LargeStar(s.body.star),
+        GearKind::Planet | GearKind::Carrier => return None,
     };
     system.bodies.iter().position(|b| b.role == role)
 }
@@ -181,6 +213,7 @@ fn projection(system: &System, train: &GearTrain, s: &Source) -> Result<Vec<(f64
                 SourceType::BasePitch | SourceType::Profile => (c, 0.0),
                 SourceType::Timing => (if own { c } else { 0.0 }, 0.0),
                 SourceType::DirectOffset => (if own { 1.0 } else { 0.0 }, 0.0),
+                SourceType::PinRadial | SourceType::PinTangential => (0.0, 0.0),
             }
         })
         .collect();
@@ -255,32 +288,52 @@ impl InfluenceMap {
         let mut freqs: Vec<i64> = pending.iter().map(|p| p.1).collect();
         freqs.sort_unstable();
         freqs.dedup();
-        let mut columns = Vec::new();
-        let mut absorbed = Vec::new();
+        let mut solved = Vec::new();
         for &n in &freqs {
             let w = n as f64 * fundamental;
             let lu =
                 Lu::new(&dynamic_stiffness(&system, w)).ok_or(InfluenceError::Singular { harmonic: n })?;
             for (source, _, psi) in pending.iter().filter(|p| p.1 == n) {
                 let h = influence(&system, &lu, w, psi);
-                let rigid = system
-                    .meshes
-                    .iter()
-                    .zip(psi)
-                    .map(|(m, p)| m.stiffness_n_per_m * p.0.hypot(p.1))
-                    .fold(0.0, f64::max);
-                let largest = h.iter().map(|z| z.0.hypot(z.1)).fold(0.0, f64::max);
-                if largest <= ABSORBED * rigid || rigid == 0.0 {
-                    absorbed.push((source.label(), if rigid > 0.0 { largest / rigid } else { 0.0 }));
-                } else {
-                    columns.push(Column {
-                        source: source.clone(),
-                        harmonic: n,
-                        slot: 0,
-                        influence: h,
-                        projection: psi.clone(),
-                    });
-                }
+                solved.push(Solved {
+                    source: source.clone(),
+                    harmonic: n,
+                    projection: psi.clone(),
+                    influence: h,
+                });
+            }
+        }
+        let stiffness: Vec<f64> = system.meshes.iter().map(|m| m.stiffness_n_per_m).collect();
+        let stages = system
+            .stages
+            .iter()
+            .map(|s| StageMap { name: s.name.clone(), meshes: s.meshes.clone() })
+            .collect();
+        Ok(Self::from_solved(mean_force_n, stages, solved, &stiffness, fundamental))
+    }
+
+    /// The map from every source's solved influence (in solve order): absorbed columns dropped
+    /// (listed in that order), the harmonic set and slots, the columns in source-id order.
+    pub(super) fn from_solved(
+        mean_force_n: Vec<f64>,
+        stages: Vec<StageMap>,
+        solved: Vec<Solved>,
+        stiffness_n_per_m: &[f64],
+        fundamental: f64,
+    ) -> Self {
+        let mut columns = Vec::new();
+        let mut absorbed = Vec::new();
+        for Solved { source, harmonic, projection, influence: h } in solved {
+            let rigid = stiffness_n_per_m
+                .iter()
+                .zip(&projection)
+                .map(|(k, p)| k * p.0.hypot(p.1))
+                .fold(0.0, f64::max);
+            let largest = h.iter().map(|z| z.0.hypot(z.1)).fold(0.0, f64::max);
+            if largest <= ABSORBED * rigid || rigid == 0.0 {
+                absorbed.push((source.label(), if rigid > 0.0 { largest / rigid } else { 0.0 }));
+            } else {
+                columns.push(Column { source, harmonic, slot: 0, influence: h, projection });
             }
         }
         let mut harmonics: Vec<u32> =
@@ -294,12 +347,7 @@ impl InfluenceMap {
             };
         }
         columns.sort_by_key(|c| c.source.id);
-        let stages = system
-            .stages
-            .iter()
-            .map(|s| StageMap { name: s.name.clone(), meshes: s.meshes.clone() })
-            .collect();
-        Ok(Self { mean_force_n, harmonics, stages, columns, absorbed, fundamental_rad_per_s: fundamental })
+        Self { mean_force_n, harmonics, stages, columns, absorbed, fundamental_rad_per_s: fundamental }
     }
 
     /// Number of meshes.
@@ -358,6 +406,7 @@ impl InfluenceMap {
                     GearKind::Sun => &train.sun,
                     GearKind::SmallStar => &train.small_stars[s.body.star],
                     GearKind::LargeStar => &train.large_stars[s.body.star],
+                    GearKind::Planet | GearKind::Carrier => return (0.0, 0.0),
                 };
                 let e = &body.errors;
                 let polar = |r: f64, p: f64| (r * p.cos(), r * p.sin());
@@ -372,6 +421,7 @@ impl InfluenceMap {
                         let stage = if s.body.kind == GearKind::SmallStar { 0 } else { 1 };
                         (train.stages[stage].extra_error_m[s.body.star], 0.0)
                     }
+                    SourceType::PinRadial | SourceType::PinTangential => (0.0, 0.0),
                 }
             })
             .collect()

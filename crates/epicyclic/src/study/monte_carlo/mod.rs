@@ -31,6 +31,8 @@ mod allocate;
 mod extrema;
 mod influence;
 pub mod iso;
+mod planetary_influence;
+mod planetary_sources;
 mod rng;
 mod sample;
 mod sensitivity;
@@ -42,10 +44,11 @@ mod validate;
 
 pub use allocate::{allocate, Allocation, AllocationRequest, Trial};
 pub use influence::{check_linear, Column, InfluenceError, InfluenceMap, StageMap};
+pub use planetary_influence::MAX_HARMONIC;
 pub use rng::{philox4x32_10, stream, uniforms, UniformPair, RNG_LAYOUT};
 pub use sample::{draw_inputs, ColumnType, RecordLayout, SampleEvaluator, CANDIDATE_LIMIT};
 pub use sensitivity::{linear_shares, sobol, GroupShare, SobolIndex, SobolOutput};
-pub use sources::{Distribution, GearKind, Source, SourceBody, SourceType};
+pub use sources::{Distribution, GearKind, Source, SourceBody, SourceType, TopologyBody, TopologyPart};
 pub use spec::*;
 pub use summary::{
     binom_cdf, clopper_pearson, k_gamma_tables, order_statistic_interval, quantile_sorted, summarise,
@@ -54,7 +57,7 @@ pub use summary::{
 };
 pub use validate::{flank_tolerances, gear_size, ErrorModel, Settings};
 
-use crate::model::GearTrain;
+use crate::model::{GearTrain, Topology, ValidModel};
 use rayon::prelude::*;
 
 /// Any error of a Monte Carlo study.
@@ -119,6 +122,24 @@ impl MonteCarlo {
         let map = InfluenceMap::new(train, &model)?;
         let layout = RecordLayout::new(&map);
         Ok(Self { map, model, layout })
+    }
+
+    /// Builds the influence map of a planetary (topology) train from the exact periodic solve
+    /// that [`PlanetaryRun`](crate::PlanetaryRun) uses; stages are the mesh groups, `star{i}`
+    /// columns the planets (refuses a nonlinear, time-varying, resting or unanchored train
+    /// naming the field or the cause).
+    pub fn from_topology(topology: &Topology, model: ErrorModel) -> Result<Self, MonteCarloError> {
+        let map = InfluenceMap::from_topology(topology, &model)?;
+        let layout = RecordLayout::new(&map);
+        Ok(Self { map, model, layout })
+    }
+
+    /// [`new`](Self::new) or [`from_topology`](Self::from_topology) by the model's form.
+    pub fn from_model(valid: &ValidModel, model: ErrorModel) -> Result<Self, MonteCarloError> {
+        match valid {
+            ValidModel::Star(train) => Self::new(train, model),
+            ValidModel::Topology(topology) => Self::from_topology(topology, model),
+        }
     }
 
     /// Seed of the study.

@@ -24,11 +24,17 @@ pub enum SourceType {
     Timing,
     /// Direct offset e^add of one mesh (signed constant).
     DirectOffset,
+    /// Radial pin-hole position error e_r of a planet's pin (outward, fixed in the carrier,
+    /// signed constant; PLANETARY.md §6.2 item 1).
+    PinRadial,
+    /// Tangential pin-hole position error e_t of a planet's pin (CCW, fixed in the carrier,
+    /// signed constant).
+    PinTangential,
 }
 
 impl SourceType {
     /// All types in id order.
-    pub const ALL: [SourceType; 7] = [
+    pub const ALL: [SourceType; 9] = [
         Self::Eccentricity,
         Self::Runout,
         Self::Installation,
@@ -36,22 +42,38 @@ impl SourceType {
         Self::Profile,
         Self::Timing,
         Self::DirectOffset,
+        Self::PinRadial,
+        Self::PinTangential,
     ];
 
-    /// Type code in the source id (7 is reserved).
+    /// Type code in the source id, below 8 (7 is reserved). A pin-hole body (of a planetary
+    /// train's carrier) carries only the pin types, which reuse the codes 0 and 1 of its own body.
     pub fn code(self) -> u32 {
-        self as u32
+        match self {
+            Self::PinRadial => 0,
+            Self::PinTangential => 1,
+            other => other as u32,
+        }
     }
 
     /// Short name used in override keys and column names.
     pub fn short(self) -> &'static str {
-        ["E", "Eb", "A", "ep", "xi", "timing", "eadd"][self as usize]
+        ["E", "Eb", "A", "ep", "xi", "timing", "eadd", "er", "et"][self as usize]
     }
 
     /// Long name for reports.
     pub fn long(self) -> &'static str {
-        ["eccentricity", "bearing runout", "installation", "base pitch", "profile", "timing", "direct offset"]
-            [self as usize]
+        [
+            "eccentricity",
+            "bearing runout",
+            "installation",
+            "base pitch",
+            "profile",
+            "timing",
+            "direct offset",
+            "pin radial",
+            "pin tangential",
+        ][self as usize]
     }
 
     /// True for the vector sources (E, E_b, A).
@@ -81,16 +103,53 @@ pub enum GearKind {
     SmallStar,
     /// Large star.
     LargeStar,
+    /// Planet of a planetary (topology) train: any step of any planet.
+    Planet,
+    /// Carrier of a planetary train: its pin holes carry the pin position errors.
+    Carrier,
 }
 
 impl GearKind {
-    /// All kinds in table order.
+    /// The gear kinds of the star train, in table order (the kinds of `mc-design`).
     pub const ALL: [GearKind; 4] = [Self::Ring, Self::Sun, Self::SmallStar, Self::LargeStar];
 
-    /// File name of the kind (`ring`, `sun`, `small_star`, `large_star`).
+    /// File name of the kind (`ring`, `sun`, `small_star`, `large_star`, `planet`, `carrier`).
     pub fn name(self) -> &'static str {
-        ["ring", "sun", "small_star", "large_star"][self as usize]
+        ["ring", "sun", "small_star", "large_star", "planet", "carrier"][self as usize]
     }
+}
+
+/// Where a source of a planetary (topology) model sits (PLANETARY.md §1.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+pub enum TopologyPart {
+    /// Central member `member` (index in `Topology::members`).
+    Member {
+        /// Member index.
+        member: usize,
+    },
+    /// Step `step` of the planets of set `set` (the planet is [`SourceBody::star`]).
+    Planet {
+        /// Planet-set index.
+        set: usize,
+        /// Step index within the set.
+        step: usize,
+    },
+    /// The pin hole of a planet of set `set` in its carrier (the planet is [`SourceBody::star`]).
+    Pin {
+        /// Planet-set index.
+        set: usize,
+    },
+}
+
+/// A body of a topology model: its place and its body code in the source id (members in file
+/// order, then per set and step the planets, then per set the pin holes: PLANETARY.md §1.3's
+/// body order with the pins appended).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+pub struct TopologyBody {
+    /// Where it is.
+    pub part: TopologyPart,
+    /// Body code of the source id.
+    pub code: u32,
 }
 
 /// A body of the train as the error model sees it.
@@ -98,28 +157,43 @@ impl GearKind {
 pub struct SourceBody {
     /// Gear kind.
     pub kind: GearKind,
-    /// Star index (0-based) for stars.
+    /// Star index (0-based) for stars, planet index for planets and pin holes.
     pub star: usize,
+    /// The body of a planetary (topology) model; `None` for the star train.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub topology: Option<TopologyBody>,
 }
 
 impl SourceBody {
-    /// Body code of the source id: I → 0, S → 1, p1_i → 2 + 2(i−1), p2_i → 3 + 2(i−1).
+    /// A body of the star train.
+    pub fn star(kind: GearKind, star: usize) -> Self {
+        Self { kind, star, topology: None }
+    }
+
+    /// Body code of the source id: I → 0, S → 1, p1_i → 2 + 2(i−1), p2_i → 3 + 2(i−1); a
+    /// topology body's own code.
     pub fn code(self) -> u32 {
+        if let Some(t) = self.topology {
+            return t.code;
+        }
         match self.kind {
             GearKind::Ring => 0,
             GearKind::Sun => 1,
-            GearKind::SmallStar => 2 + 2 * self.star as u32,
-            GearKind::LargeStar => 3 + 2 * self.star as u32,
+            GearKind::SmallStar | GearKind::Planet => 2 + 2 * self.star as u32,
+            GearKind::LargeStar | GearKind::Carrier => 3 + 2 * self.star as u32,
         }
     }
 
-    /// Label: `ring`, `sun`, `p1.2`, `p2.3` (stars from 1).
+    /// Label: `ring`, `sun`, `p1.2`, `p2.3` (stars from 1). A topology body's label comes from
+    /// the model's names ([`Source::name`]).
     pub fn label(self) -> String {
         match self.kind {
             GearKind::Ring => "ring".into(),
             GearKind::Sun => "sun".into(),
             GearKind::SmallStar => format!("p1.{}", self.star + 1),
             GearKind::LargeStar => format!("p2.{}", self.star + 1),
+            GearKind::Planet => format!("planet.{}", self.star + 1),
+            GearKind::Carrier => format!("pin.{}", self.star + 1),
         }
     }
 }
@@ -294,12 +368,17 @@ pub struct Source {
     pub origin: String,
     /// `firm`, `modelling choice` or `check: …`.
     pub status: String,
+    /// Body name of a topology model's source (`sun`, `p.2`, `pin.3`); empty for the star train,
+    /// whose labels follow the gear kind.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub name: String,
 }
 
 impl Source {
-    /// Label `p1.2.E`.
+    /// Label `p1.2.E` (a topology model: `sun.E`, `p.2.E`, `pin.3.et`).
     pub fn label(&self) -> String {
-        format!("{}.{}", self.body.label(), self.kind.short())
+        let body = if self.name.is_empty() { self.body.label() } else { self.name.clone() };
+        format!("{body}.{}", self.kind.short())
     }
 
     /// Sensitivity group: (gear kind, type), all stars of a kind together.

@@ -81,7 +81,9 @@ pub struct TolerancesSpec {
     /// Default distributions.
     pub distributions: DistributionsSpec,
     /// Per-source overrides keyed `BODY.TYPE`: BODY = ring, sun, small_star, large_star, p1.I,
-    /// p2.I (I from 1); TYPE = E, Eb, A, ep, xi, timing, eadd.
+    /// p2.I (I from 1); TYPE = E, Eb, A, ep, xi, timing, eadd. A planetary model: BODY = ring,
+    /// sun, planet, pin (every body of the kind), a member's name, STEP.I (a planet step) or
+    /// pin.I; TYPE = E, Eb, A, ep, xi, er, et (er, et of pins).
     pub overrides: BTreeMap<String, OverrideSpec>,
 }
 
@@ -111,6 +113,9 @@ pub struct GearsSpec {
     pub small_star: Option<u8>,
     /// Large-star class.
     pub large_star: Option<u8>,
+    /// Planet class (planetary models; not mapped yet: refused naming the field).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planet: Option<u8>,
 }
 
 /// Which bearing ring turns with the body.
@@ -150,6 +155,10 @@ pub struct BearingsSpec {
     pub small_star: Option<BearingSpec>,
     /// Large-star bearing.
     pub large_star: Option<BearingSpec>,
+    /// Planet bearing of every planet step (planetary models): the runout of the planet's
+    /// bearing, turning with the planet relative to its pin.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planet: Option<BearingSpec>,
 }
 
 /// `[tolerances.position]`: diameters t of ISO 1101 position zones [µm].
@@ -165,6 +174,18 @@ pub struct PositionSpec {
     /// ± coordinate tolerances (radial, tangential) of the star pin bore [µm] (`uniform_box`);
     /// replaces `star_pin_um`.
     pub star_pin_box_um: Option<[f64; 2]>,
+    /// Planet pin hole ⌀t in the carrier [µm] (planetary models): a vector error fixed in the
+    /// carrier, uniform over the zone of radius t/2 by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planet_pin_um: Option<f64>,
+    /// ± radial position tolerance of each planet pin hole [µm] (planetary models): the
+    /// signed radial pin-hole error e_r (PLANETARY.md §6.2), uniform on ±bound by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planet_pin_radial_um: Option<f64>,
+    /// ± tangential position tolerance of each planet pin hole [µm] (planetary models): the
+    /// signed tangential pin-hole error e_t, uniform on ±bound by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planet_pin_tangential_um: Option<f64>,
 }
 
 /// Explicit amplitude bounds of one body kind, named as MODEL.md's error parameters [µm].
@@ -200,6 +221,9 @@ pub struct ExplicitSpec {
     pub small_star: Option<ExplicitBodySpec>,
     /// Every large star.
     pub large_star: Option<ExplicitBodySpec>,
+    /// Every planet step of a planetary model (E, E_b, e_p, ξ; its seat is the pin).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planet: Option<ExplicitBodySpec>,
 }
 
 /// `[tolerances.distributions]`: the defaults of M4.

@@ -6,7 +6,7 @@ use super::spec::*;
 use crate::gear::Flank;
 use crate::model::{BodyModel, GearTrain};
 
-const UM: f64 = 1e-6;
+pub(super) const UM: f64 = 1e-6;
 
 /// The validated error model: every source with its SI bound and law, and the run settings.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -38,7 +38,7 @@ pub struct Settings {
     pub chunk_size: usize,
 }
 
-fn check_settings(s: &SettingsSpec) -> Result<Settings, ToleranceError> {
+pub(super) fn check_settings(s: &SettingsSpec) -> Result<Settings, ToleranceError> {
     let err = |f: &str, m: String| ToleranceError::new(format!("monte_carlo.{f}"), m);
     if s.samples == 0 {
         return Err(err("samples", "0 samples; expected at least 1".into()));
@@ -77,11 +77,11 @@ pub(crate) struct Bound {
     pub(crate) dist: Option<Distribution>,
 }
 
-fn bound(um: f64, origin: String, status: &str) -> Bound {
+pub(super) fn bound(um: f64, origin: String, status: &str) -> Bound {
     Bound { bound_m: um * UM, origin, status: status.to_string(), dist: None }
 }
 
-fn check_um(field: &str, v: f64) -> Result<f64, ToleranceError> {
+pub(super) fn check_um(field: &str, v: f64) -> Result<f64, ToleranceError> {
     if (0.0..10_000.0).contains(&v) {
         Ok(v)
     } else {
@@ -89,21 +89,22 @@ fn check_um(field: &str, v: f64) -> Result<f64, ToleranceError> {
     }
 }
 
-/// Model of one gear kind (the first star stands for all).
+/// Model of one gear kind (the first star stands for all). The planetary kinds, which a star
+/// train has not, stand for its stars (validation of a star train never gives them).
 fn model_of(train: &GearTrain, kind: GearKind) -> &BodyModel {
     match kind {
         GearKind::Ring => &train.ring,
         GearKind::Sun => &train.sun,
-        GearKind::SmallStar => &train.small_stars[0],
-        GearKind::LargeStar => &train.large_stars[0],
+        GearKind::SmallStar | GearKind::Planet => &train.small_stars[0],
+        GearKind::LargeStar | GearKind::Carrier => &train.large_stars[0],
     }
 }
 
 /// Stage index of a kind's mesh: ring and small star mesh in stage 1, large star and sun in 2.
 fn stage_of(kind: GearKind) -> usize {
     match kind {
-        GearKind::Ring | GearKind::SmallStar => 0,
-        GearKind::LargeStar | GearKind::Sun => 1,
+        GearKind::Ring | GearKind::SmallStar | GearKind::Planet => 0,
+        GearKind::LargeStar | GearKind::Sun | GearKind::Carrier => 1,
     }
 }
 
@@ -178,7 +179,7 @@ pub(crate) fn gear_bounds(
     ]
 }
 
-fn bearing_bound(field: &str, b: &BearingSpec) -> Result<Bound, ToleranceError> {
+pub(super) fn bearing_bound(field: &str, b: &BearingSpec) -> Result<Bound, ToleranceError> {
     match (b.runout_um, b.iso492_class) {
         (Some(k), None) => {
             if b.bore_mm.is_some() || b.rotating_ring.is_some() {
@@ -224,6 +225,7 @@ impl ToleranceSpec {
     /// Validates against `train` into an [`ErrorModel`].
     pub fn validate(&self, train: &GearTrain) -> Result<ErrorModel, ToleranceError> {
         let settings = check_settings(&self.monte_carlo)?;
+        super::planetary_sources::refuse_planetary_fields(&self.tolerances)?;
         let t = &self.tolerances;
         let defaults = &t.distributions;
         let vector = Distribution::parse(&defaults.vector, defaults.k, true)
@@ -251,6 +253,7 @@ impl ToleranceSpec {
                     dist,
                     origin: b.origin.clone(),
                     status: b.status.clone(),
+                    name: String::new(),
                 });
             }
         }
@@ -263,11 +266,10 @@ impl ToleranceSpec {
 }
 
 fn bodies(n: usize) -> Vec<SourceBody> {
-    let mut v =
-        vec![SourceBody { kind: GearKind::Ring, star: 0 }, SourceBody { kind: GearKind::Sun, star: 0 }];
+    let mut v = vec![SourceBody::star(GearKind::Ring, 0), SourceBody::star(GearKind::Sun, 0)];
     for i in 0..n {
-        v.push(SourceBody { kind: GearKind::SmallStar, star: i });
-        v.push(SourceBody { kind: GearKind::LargeStar, star: i });
+        v.push(SourceBody::star(GearKind::SmallStar, i));
+        v.push(SourceBody::star(GearKind::LargeStar, i));
     }
     v
 }
@@ -366,31 +368,47 @@ fn explicit_bounds(
     e: &ExplicitBodySpec,
 ) -> Result<Vec<(SourceType, Bound)>, ToleranceError> {
     let star = matches!(kind, GearKind::SmallStar | GearKind::LargeStar);
+    let allowed = |ty: SourceType| match ty {
+        SourceType::Timing => kind == GearKind::LargeStar,
+        SourceType::DirectOffset => star,
+        _ => true,
+    };
+    let timing_cos = (kind == GearKind::LargeStar).then(|| alpha_t(train, GearKind::LargeStar).cos());
+    explicit_entries(kind, e, allowed, "timing: large_star; extra_error_um: stars", timing_cos)
+}
+
+/// The explicit bounds of one body kind: each given field whose type `allowed` admits (a field
+/// it refuses is an error naming the field with `rule`), the timing arc projected with
+/// `timing_cos` = cos α_t2.
+pub(super) fn explicit_entries(
+    kind: GearKind,
+    e: &ExplicitBodySpec,
+    allowed: impl Fn(SourceType) -> bool,
+    rule: &str,
+    timing_cos: Option<f64>,
+) -> Result<Vec<(SourceType, Bound)>, ToleranceError> {
     let entries = [
-        (SourceType::Eccentricity, e.eccentricity_um, "eccentricity_um", true),
-        (SourceType::Runout, e.runout_um, "runout_um", true),
-        (SourceType::Installation, e.installation_um, "installation_um", true),
-        (SourceType::BasePitch, e.base_pitch_um, "base_pitch_um", true),
-        (SourceType::Profile, e.profile_um, "profile_um", true),
-        (SourceType::Timing, e.timing_um, "timing_um", kind == GearKind::LargeStar),
-        (SourceType::DirectOffset, e.extra_error_um, "extra_error_um", star),
+        (SourceType::Eccentricity, e.eccentricity_um, "eccentricity_um"),
+        (SourceType::Runout, e.runout_um, "runout_um"),
+        (SourceType::Installation, e.installation_um, "installation_um"),
+        (SourceType::BasePitch, e.base_pitch_um, "base_pitch_um"),
+        (SourceType::Profile, e.profile_um, "profile_um"),
+        (SourceType::Timing, e.timing_um, "timing_um"),
+        (SourceType::DirectOffset, e.extra_error_um, "extra_error_um"),
     ];
     let mut v = Vec::new();
-    for (ty, value, name, allowed) in entries {
+    for (ty, value, name) in entries {
         let Some(value) = value else { continue };
         let field = format!("tolerances.explicit.{}.{name}", kind.name());
-        if !allowed {
-            return Err(ToleranceError::new(
-                field,
-                "not a source of this body kind (timing: large_star; extra_error_um: stars)",
-            ));
+        if !allowed(ty) {
+            return Err(ToleranceError::new(field, format!("not a source of this body kind ({rule})")));
         }
         let um = check_um(&field, value)?;
-        let (um, origin) = if ty == SourceType::Timing {
-            let c = alpha_t(train, GearKind::LargeStar).cos();
-            (um * c, format!("explicit timing arc {value} um: T_t cos(alpha_t2) = {:.3} um", um * c))
-        } else {
-            (um, format!("explicit {um} um"))
+        let (um, origin) = match (ty, timing_cos) {
+            (SourceType::Timing, Some(c)) => {
+                (um * c, format!("explicit timing arc {value} um: T_t cos(alpha_t2) = {:.3} um", um * c))
+            }
+            _ => (um, format!("explicit {um} um")),
         };
         v.push((ty, bound(um, origin, "explicit")));
     }
@@ -404,6 +422,7 @@ type OverrideTarget = (Option<(GearKind, Option<usize>)>, SourceType);
 fn override_targets(key: &str, n: usize) -> Result<OverrideTarget, String> {
     let (body, ty) = key.rsplit_once('.').ok_or_else(|| "expected BODY.TYPE, e.g. \"p1.2.E\"".to_string())?;
     let ty = SourceType::parse(ty)
+        .filter(|t| !matches!(t, SourceType::PinRadial | SourceType::PinTangential))
         .ok_or_else(|| format!("unknown error type \"{ty}\"; expected E, Eb, A, ep, xi, timing or eadd"))?;
     let kind = match body {
         "ring" => (GearKind::Ring, None),
@@ -447,7 +466,7 @@ fn apply_overrides(
             (_, None) => (0..n).collect(),
         };
         for s in stars {
-            let body = SourceBody { kind, star: s };
+            let body = SourceBody::star(kind, s);
             let id = 8 * body.code() + ty.code();
             let pos = match sources.iter().position(|x| x.id == id) {
                 Some(p) => p,
@@ -461,6 +480,7 @@ fn apply_overrides(
                         dist: if ty.is_vector() { Distribution::UniformDisc } else { Distribution::Uniform },
                         origin: String::new(),
                         status: "explicit".into(),
+                        name: String::new(),
                     });
                     sources.len() - 1
                 }
@@ -491,7 +511,7 @@ fn apply_correlation(sources: &mut [Source], c: Correlation) {
     };
     for s in sources.iter_mut() {
         if s.body.kind == GearKind::LargeStar && types.contains(&s.kind) {
-            let partner = SourceBody { kind: GearKind::SmallStar, star: s.body.star };
+            let partner = SourceBody::star(GearKind::SmallStar, s.body.star);
             s.draw_id = 8 * partner.code() + s.kind.code();
         }
     }
