@@ -42,6 +42,7 @@ fn train_with(t: &GearTrain, mc: &MonteCarlo, w: &[(f64, f64)]) -> GearTrain {
             GearKind::Sun => &mut t.sun,
             GearKind::SmallStar => &mut t.small_stars[s.body.star],
             GearKind::LargeStar => &mut t.large_stars[s.body.star],
+            GearKind::Planet | GearKind::Carrier => unreachable!("planetary kinds: not in a star train"),
         };
         let e = &mut body.errors;
         let (r, p) = (x.hypot(y), y.atan2(x));
