@@ -9,6 +9,7 @@ use crate::input::{InputError, ModelArgs};
 use crate::mc_store::{Manifest, RecordFormat, Store};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use epicyclic::model::{Document, ValidModel};
 use epicyclic::study::monte_carlo::{
     linear_shares, sobol, summarise, MonteCarlo, Records, SobolIndex, SobolOutput, ToleranceSpec,
 };
@@ -98,18 +99,71 @@ pub fn parse_count(flag: &str, text: &str) -> Result<u64> {
 
 /// The loaded study: train, tolerance spec (with CLI overrides) and the ready map.
 pub struct Loaded {
-    /// Resolved model spec.
-    pub spec: epicyclic::model::TrainSpec,
     /// Validated train.
     pub train: epicyclic::model::GearTrain,
     /// Tolerances with CLI overrides.
     pub tolerances: ToleranceSpec,
 }
 
+/// A loaded study of a model in either form (`epicyclic mc`).
+pub struct LoadedModel {
+    /// The model with the overrides applied.
+    pub document: Document,
+    /// Validated.
+    pub model: ValidModel,
+    /// Tolerances with CLI overrides.
+    pub tolerances: ToleranceSpec,
+}
+
+/// What a report says about the train: planets (stars) per group and each group's mesh
+/// stiffness (star train: its two stages; planetary: its mesh groups, at least two entries, NaN
+/// for a missing second group).
+pub struct TrainFacts {
+    /// Stars or planets per stage.
+    pub stars: usize,
+    /// One entry per stage (mesh group).
+    pub stages: Vec<StageFacts>,
+}
+
+/// One stage (mesh group) of [`TrainFacts`].
+pub struct StageFacts {
+    /// Mean mesh stiffness [N/m].
+    pub stiffness_n_per_m: f64,
+}
+
+impl TrainFacts {
+    /// The facts of a validated model.
+    pub fn of(model: &ValidModel) -> Self {
+        let (stars, mut stiffness): (usize, Vec<f64>) = match model {
+            ValidModel::Star(t) => (t.star_count(), t.stages.iter().map(|s| s.stiffness_n_per_m).collect()),
+            ValidModel::Topology(t) => (
+                t.planet_sets.first().map_or(0, |s| s.angles_rad.len()),
+                t.planet_sets
+                    .iter()
+                    .flat_map(|set| {
+                        set.steps.iter().flat_map(|st| st.meshes.iter().map(|m| m.stiffness_n_per_m))
+                    })
+                    .collect(),
+            ),
+        };
+        while stiffness.len() < 2 {
+            stiffness.push(f64::NAN);
+        }
+        Self { stars, stages: stiffness.into_iter().map(|k| StageFacts { stiffness_n_per_m: k }).collect() }
+    }
+
+    /// Stars or planets per stage.
+    pub fn star_count(&self) -> usize {
+        self.stars
+    }
+}
+
 impl StudyArgs {
-    /// Loads the model and the tolerance file, applies `--seed`.
-    pub fn load(&self) -> Result<Loaded> {
-        let (spec, train) = self.model.load()?;
+    /// Loads the model (either form) and the tolerance file, applies `--seed`.
+    pub fn load_any(&self) -> Result<LoadedModel> {
+        let document = self.model.document()?;
+        let model = document.validate().map_err(|e| InputError(e.to_string()))?;
+        crate::input::print_warnings(model.warnings());
         let path = &self.tolerances;
         let text = std::fs::read_to_string(path)
             .map_err(|e| InputError(format!("cannot read tolerance file {}: {e}", path.display())))?;
@@ -118,7 +172,23 @@ impl StudyArgs {
         if let Some(seed) = self.seed {
             tolerances.monte_carlo.seed = seed;
         }
-        Ok(Loaded { spec, train, tolerances })
+        Ok(LoadedModel { document, model, tolerances })
+    }
+
+    /// Loads a star-train model and the tolerance file (`mc-design`, whose ISO 1328 classes are
+    /// those of the star train's four gear kinds); a planetary model is an input error.
+    pub fn load(&self) -> Result<Loaded> {
+        let LoadedModel { document, model, tolerances } = self.load_any()?;
+        match (document, model) {
+            (Document::Star(_), ValidModel::Star(train)) => Ok(Loaded { train, tolerances }),
+            _ => Err(InputError(format!(
+                "model `{}` is a planetary (topology) model: mc-design allocates ISO 1328 classes to the star \
+                 train's ring, sun, small star and large star, and ISO classes are not mapped for planetary \
+                 models yet; run `epicyclic mc` with explicit bounds (e.g. examples/tolerances-demo-30-30-90.toml)",
+                self.model.label()
+            ))
+            .into()),
+        }
     }
 
     /// A rayon pool of `--threads` workers.
@@ -140,9 +210,15 @@ pub fn study(loaded: &Loaded) -> Result<MonteCarlo> {
     MonteCarlo::new(&loaded.train, model).map_err(|e| InputError(e.to_string()).into())
 }
 
+/// Builds the study of a model in either form or reports bad input (exit 2).
+pub fn study_any(loaded: &LoadedModel) -> Result<MonteCarlo> {
+    let model = loaded.tolerances.validate_model(&loaded.model).map_err(|e| InputError(format!("{}", e)))?;
+    MonteCarlo::from_model(&loaded.model, model).map_err(|e| InputError(e.to_string()).into())
+}
+
 /// Runs `epicyclic mc`.
 pub fn run(args: &McArgs) -> Result<()> {
-    let mut loaded = args.study.load()?;
+    let mut loaded = args.study.load_any()?;
     let settings = &mut loaded.tolerances.monte_carlo;
     if let Some(s) = &args.samples {
         settings.samples = parse_count("--samples", s)?;
@@ -150,7 +226,7 @@ pub fn run(args: &McArgs) -> Result<()> {
     if let Some(b) = args.chunk_size {
         settings.chunk_size = b;
     }
-    let mc = study(&loaded)?;
+    let mc = study_any(&loaded)?;
     if let Some(path) = &args.export_map {
         crate::mc_store::write_atomically(path, serde_json::to_string(&mc.map)?.as_bytes())?;
     }
@@ -163,7 +239,7 @@ pub fn run(args: &McArgs) -> Result<()> {
             canonical.monte_carlo.samples = 0;
             canonical.monte_carlo.seed = 0;
             canonical.monte_carlo.chunk_size = 0;
-            let model_text = loaded.spec.resolved()?.to_toml_string()?;
+            let model_text = loaded.document.resolved()?.to_toml_string()?;
             let tol_text = canonical.to_toml_string().map_err(|e| InputError(e.to_string()))?;
             let manifest = Manifest::new(model_text, tol_text, &mc, samples, args.records);
             let store = Store::open(dir, manifest)?;
@@ -185,10 +261,11 @@ pub fn run(args: &McArgs) -> Result<()> {
         }
         None => None,
     };
+    let facts = TrainFacts::of(&loaded.model);
     let report = crate::mc_report::Report {
         model: args.study.model.label(),
         tolerances: args.study.tolerances.display().to_string(),
-        train: &loaded.train,
+        train: &facts,
         mc: &mc,
         summary: &summary,
         linear_shares: &shares,

@@ -2,7 +2,6 @@
 //! the table on stdout and `report.md`.
 
 use anyhow::Result;
-use epicyclic::model::GearTrain;
 use epicyclic::study::monte_carlo::{GroupShare, MonteCarlo, SobolIndex, Summary};
 use serde::Serialize;
 use std::fmt::Write;
@@ -14,7 +13,7 @@ pub struct Report<'a> {
     /// Tolerance file.
     pub tolerances: String,
     /// The train.
-    pub train: &'a GearTrain,
+    pub train: &'a crate::mc::TrainFacts,
     /// The study.
     pub mc: &'a MonteCarlo,
     /// The summary.
