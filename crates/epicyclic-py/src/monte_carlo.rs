@@ -9,8 +9,9 @@
 //! elsewhere (the chunk files of a distributed study) with the same call.
 
 use crate::errors::{from_model, model_error, solve_error};
-use crate::model::spec;
+use crate::model::document;
 use crate::results::SIGNAL_INTERVAL;
+use epicyclic::model::ValidModel;
 use epicyclic::study::monte_carlo::{
     linear_shares, stream, summarise, ColumnType, MonteCarlo, Records, ToleranceError, ToleranceSpec,
     RNG_LAYOUT,
@@ -66,20 +67,45 @@ struct Overrides {
     chunk_size: Option<usize>,
 }
 
-/// Builds the study as `epicyclic mc` does: model, tolerances with overrides, influence map.
-fn study(
-    model: &str,
-    tol: ToleranceSpec,
-    o: Overrides,
-) -> PyResult<(epicyclic::model::GearTrain, MonteCarlo)> {
+/// What the summary says about the train (as `epicyclic mc`): stars or planets per stage and
+/// each stage's (mesh group's) mesh stiffness.
+struct TrainFacts {
+    stars: usize,
+    mesh_stiffness_n_per_m: Vec<f64>,
+}
+
+impl TrainFacts {
+    fn of(model: &ValidModel) -> Self {
+        match model {
+            ValidModel::Star(t) => Self {
+                stars: t.star_count(),
+                mesh_stiffness_n_per_m: t.stages.iter().map(|st| st.stiffness_n_per_m).collect(),
+            },
+            ValidModel::Topology(t) => Self {
+                stars: t.planet_sets.first().map_or(0, |s| s.angles_rad.len()),
+                mesh_stiffness_n_per_m: t
+                    .planet_sets
+                    .iter()
+                    .flat_map(|set| {
+                        set.steps.iter().flat_map(|st| st.meshes.iter().map(|m| m.stiffness_n_per_m))
+                    })
+                    .collect(),
+            },
+        }
+    }
+}
+
+/// Builds the study as `epicyclic mc` does: model (star train or planetary topology),
+/// tolerances with overrides, influence map.
+fn study(model: &str, tol: ToleranceSpec, o: Overrides) -> PyResult<(TrainFacts, MonteCarlo)> {
     let mut tol = tol;
     let s = &mut tol.monte_carlo;
     s.samples = o.samples.unwrap_or(s.samples);
     s.seed = o.seed.unwrap_or(s.seed);
     s.chunk_size = o.chunk_size.unwrap_or(s.chunk_size);
-    let train = spec(model)?.validate().map_err(from_model)?;
-    let error_model = tol.validate(&train).map_err(|e| from_tolerance(e, None, None))?;
-    let mc = MonteCarlo::new(&train, error_model).map_err(|e| {
+    let valid = document(model)?.validate().map_err(from_model)?;
+    let error_model = tol.validate_model(&valid).map_err(|e| from_tolerance(e, None, None))?;
+    let mc = MonteCarlo::from_model(&valid, error_model).map_err(|e| {
         let field = match &e {
             epicyclic::study::monte_carlo::MonteCarloError::Influence(
                 epicyclic::study::monte_carlo::InfluenceError::NotLinear { field, .. },
@@ -88,7 +114,7 @@ fn study(
         };
         model_error(e.to_string(), field)
     })?;
-    Ok((train, mc))
+    Ok((TrainFacts::of(&valid), mc))
 }
 
 /// The pieces of the study's sample range `range`: the library's fixed chunks (§5.2) cut to it.
@@ -208,7 +234,7 @@ fn watch(done: &mpsc::Receiver<u64>, total: u64, progress: Option<&Py<PyAny>>) -
 
 /// The summary of `records` (all samples of the study, in order) as the JSON text of the
 /// study-describing keys of `epicyclic mc --format json`.
-fn summary_json(train: &epicyclic::model::GearTrain, mc: &MonteCarlo, records: &Records) -> PyResult<String> {
+fn summary_json(train: &TrainFacts, mc: &MonteCarlo, records: &Records) -> PyResult<String> {
     let summary = summarise(mc, records);
     let s = &mc.model.settings;
     let sources: Vec<serde_json::Value> = mc
@@ -230,8 +256,8 @@ fn summary_json(train: &epicyclic::model::GearTrain, mc: &MonteCarlo, records: &
         "seed": s.seed,
         "chunk_size": s.chunk_size,
         "rng_layout": RNG_LAYOUT,
-        "stars": train.star_count(),
-        "mesh_stiffness_n_per_m": train.stages.iter().map(|st| st.stiffness_n_per_m).collect::<Vec<_>>(),
+        "stars": train.stars,
+        "mesh_stiffness_n_per_m": train.mesh_stiffness_n_per_m,
         "stages": summary.stages,
         "k_gamma_tables": summary.k_gamma_tables,
         "contact_loss_fraction": summary.contact_loss_fraction,

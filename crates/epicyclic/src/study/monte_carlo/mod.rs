@@ -11,6 +11,11 @@
 //!   ─summarise / linear_shares / sobol / allocate → summaries, rankings, designs
 //! ```
 //!
+//! A planetary (topology) train takes the same pipeline through
+//! [`ToleranceSpec::validate_topology`] and [`MonteCarlo::from_topology`]: sources per central
+//! gear, planet step and pin hole, influence functions from the exact periodic solve that
+//! [`PlanetaryRun`](crate::PlanetaryRun) uses, stages = mesh groups, `star{i}` = planets.
+//!
 //! A sample is a pure function of (model, tolerances, seed, sample index, stream): results do
 //! not depend on threads, chunk order or resuming (§5.2).
 //!

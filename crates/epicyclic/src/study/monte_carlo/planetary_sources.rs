@@ -18,7 +18,6 @@ use crate::model::Topology;
 
 /// The fields of a tolerance file that only a star train has, with their values present.
 fn star_fields(t: &TolerancesSpec) -> Vec<&'static str> {
-    let mut v = Vec::new();
     let given = [
         ("tolerances.gears.small_star", t.gears.small_star.is_some()),
         ("tolerances.gears.large_star", t.gears.large_star.is_some()),
@@ -29,8 +28,7 @@ fn star_fields(t: &TolerancesSpec) -> Vec<&'static str> {
         ("tolerances.explicit.small_star", t.explicit.small_star.is_some()),
         ("tolerances.explicit.large_star", t.explicit.large_star.is_some()),
     ];
-    v.extend(given.iter().filter(|g| g.1).map(|g| g.0));
-    v
+    given.iter().filter(|g| g.1).map(|g| g.0).collect()
 }
 
 /// The fields of a tolerance file that only a planetary train has, with their values present.
