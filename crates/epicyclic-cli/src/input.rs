@@ -71,7 +71,7 @@ impl ModelArgs {
         match self.document()? {
             Document::Star(spec) => Ok(spec),
             Document::Topology(_) => Err(InputError(format!(
-                "model `{}` is a planetary (topology) model; this command takes star-train models only (run, simulate, modes, sweep and export-system take both)",
+                "model `{}` is a planetary (topology) model; this command takes star-train models only (run, simulate, modes, sweep, export-system and mc take both)",
                 self.label()
             ))
             .into()),

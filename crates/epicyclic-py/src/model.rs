@@ -19,7 +19,7 @@ pub fn spec(text: &str) -> PyResult<TrainSpec> {
         Document::Star(s) => Ok(s),
         Document::Topology(_) => Err(model_error(
             "this call takes a two-stage star-train model; a planetary (topology-form) model \
-             runs with epicyclic.run, simulate, modes and sweep"
+             runs with epicyclic.run, simulate, modes, sweep and monte_carlo"
                 .into(),
             None,
         )),
