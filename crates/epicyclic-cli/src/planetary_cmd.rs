@@ -9,12 +9,13 @@ use crate::output::{ensure_dir, print_stdout, write_time_series, TimeSeriesWrite
 use crate::plot::{Axis, LineChart, Series};
 use anyhow::{Context, Result};
 use epicyclic::assembly::{assemble_topology, System};
-use epicyclic::modal::{mesh_harmonic_selection, train_modes, GroupSelection, TrainModeClass, TrainModes};
-use epicyclic::model::topology::MemberKind;
+use epicyclic::modal::{
+    mesh_harmonic_selection, train_modes, CampbellLine, GroupSelection, TrainModeClass, TrainModes,
+};
 use epicyclic::model::{Topology, TopologySpec};
 use epicyclic::planetary_summary::PlanetarySummary;
 use epicyclic::solve::{Decimate, NullObserver, Observer};
-use epicyclic::{PlanetaryRun, PlanetarySimulationRun, RunOptions};
+use epicyclic::{PlanetaryPeriodic, PlanetarySimulationRun, RunOptions};
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::path::Path;
@@ -36,27 +37,26 @@ pub fn validate(spec: &TopologySpec) -> Result<Topology> {
 pub fn run(args: &crate::run_cmd::RunArgs, spec: &TopologySpec) -> Result<()> {
     let topo = validate(spec)?;
     let options = RunOptions { samples_per_fastest_period: args.samples_per_fastest_period };
-    let run = PlanetaryRun::of(topo, options).map_err(pipeline_error("exact periodic solution"))?;
-    let report = PlanetarySummary::periodic(args.model.label(), &run);
+    let run = PlanetaryPeriodic::of(topo, options).map_err(pipeline_error("periodic steady state"))?;
+    let report = PlanetarySummary::of_periodic(args.model.label(), &run);
     crate::input::print_warnings(&report.warnings);
     let text = serde_json::to_string_pretty(&report).context("serialising the report")?;
     if let Some(dir) = &args.out {
         ensure_dir(dir)?;
-        write_time_series(
-            &dir.join("timeseries.csv"),
-            &run.system,
-            &run.steady.times_s,
-            &run.steady.mesh_forces_n,
-        )?;
+        write_time_series(&dir.join("timeseries.csv"), run.system(), run.times_s(), run.mesh_forces_n())?;
         std::fs::write(dir.join("summary.json"), &text).context("writing summary.json")?;
         if args.plot {
-            let label = format!("{} (exact periodic)", args.model.label());
+            let kind = match run {
+                PlanetaryPeriodic::Exact(_) => "exact periodic",
+                PlanetaryPeriodic::TimeVarying(_) => "periodic, time-varying stiffness",
+            };
+            let label = format!("{} ({kind})", args.model.label());
             crate::history_plot::write_time_histories(
                 dir,
-                &run.system,
+                run.system(),
                 &label,
-                &run.steady.times_s,
-                &run.steady.mesh_forces_n,
+                run.times_s(),
+                run.mesh_forces_n(),
             )?;
         }
     }
@@ -210,8 +210,8 @@ struct ModesReport {
     mesh_harmonics: Vec<GroupSelection>,
 }
 
-/// Mesh harmonics l = 1..=this in the selection report.
-const SELECTION_HARMONICS: u32 = 5;
+/// Mesh harmonics l = 1..=this in the selection report (the library's).
+const SELECTION_HARMONICS: u32 = epicyclic::modal::REPORTED_MESH_HARMONICS;
 
 fn modes_report(label: String, system: &System, m: &TrainModes, count: usize) -> ModesReport {
     let mut classes: Vec<ClassRow> = Vec::new();
@@ -318,47 +318,36 @@ pub fn modes(model: &ModelArgs, spec: &TopologySpec, opts: &crate::modes::ModesO
     print_stdout(&s)
 }
 
-/// One excitation line of the Campbell diagram: frequency = order × reference speed.
-struct Line {
-    name: String,
-    order: f64,
+/// The colour of a mesh line by the mode class it excites (§9.4), lighter for higher harmonics;
+/// of a body line by its place.
+fn line_color(line: &CampbellLine, body: usize) -> (u8, u8, u8) {
+    use epicyclic::gear::phasing::ExcitedClass::*;
+    const BODIES: [(u8, u8, u8); 4] = [(255, 127, 14), (23, 190, 207), (188, 189, 34), (127, 127, 127)];
+    let base = match (line.harmonic, line.class) {
+        (0, _) => return BODIES[body % BODIES.len()],
+        (_, Some(Rotational)) => (214, 39, 40),
+        (_, Some(Translational)) => (44, 160, 44),
+        (_, Some(Planet)) => (148, 103, 189),
+        (_, Some(Mixed)) => (140, 86, 75),
+        (_, None) => (90, 90, 90),
+    };
+    // mix with white: 0 % for l = 1 up to 48 % for l = 5
+    let white = 0.12 * f64::from(line.harmonic.saturating_sub(1).min(4));
+    let mix = |c: u8| (f64::from(c) + (255.0 - f64::from(c)) * white).round() as u8;
+    (mix(base.0), mix(base.1), mix(base.2))
 }
 
-/// §6.3 (rotation of each body relative to the carrier, the housing at −Ω_c) and §9.4 (mesh
-/// harmonics l ω_m, ω_m = z_h |Ω_h − Ω_c|) per unit reference speed.
-fn excitation_lines(topo: &Topology, selection: &[GroupSelection]) -> Vec<Line> {
-    let k = &topo.kinematics;
-    let set = &topo.planet_sets[0];
-    let c = k.member_ratio[set.carrier];
-    let mut out = vec![Line { name: "carrier 1×".into(), order: c.abs() }];
-    for (j, m) in topo.members.iter().enumerate() {
-        if m.kind == MemberKind::Carrier {
-            continue;
-        }
-        let rel = (k.member_ratio[j] - c).abs();
-        if rel > 0.0 {
-            out.push(Line { name: format!("{} 1×", m.name), order: rel });
-        }
-        if let Some(z) = m.teeth {
-            // the class each harmonic excites (§9.4), from the group of this gear
-            let group = selection.iter().find(|g| g.group.starts_with(&format!("{}–", m.name)));
-            for l in 1..=SELECTION_HARMONICS {
-                let class = group
-                    .and_then(|g| g.harmonics.iter().find(|h| h.harmonic == l))
-                    .map_or(String::new(), |h| format!(" ({})", h.class.label()));
-                out.push(Line {
-                    name: format!("mesh {} {l}×{class}", m.name),
-                    order: f64::from(l) * f64::from(z) * rel,
-                });
-            }
-        }
+/// The dash of a line by its harmonic: long dashes for l = 1 down to dots for l = 5; body lines
+/// dash-gap evenly.
+fn line_dash(harmonic: u32) -> (u32, u32) {
+    match harmonic {
+        0 => (6, 6),
+        1 => (18, 5),
+        2 => (11, 5),
+        3 => (7, 5),
+        4 => (4, 5),
+        _ => (2, 5),
     }
-    let planet = (k.planet_ratio[0] - c).abs();
-    if planet > 0.0 {
-        out.push(Line { name: "planet 1×".into(), order: planet });
-    }
-    out.retain(|l| l.order > 0.0);
-    out
 }
 
 fn campbell(
@@ -368,59 +357,51 @@ fn campbell(
     (lo, hi, n): (f64, f64, usize),
     plot: bool,
 ) -> Result<()> {
-    let mut rows = Vec::with_capacity(n);
-    for i in 0..n {
-        let speed = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-        let t = topo.at_speed(speed * TAU / 60.0);
-        let m = train_modes(&assemble_topology(&t)).with_context(|| format!("modes at {speed} r/min"))?;
-        rows.push((speed, rpm(t.carrier_speed_rad_per_s(0)), m));
-    }
-    let modes = rows[0].2.modes.len();
+    let speeds_rpm = epicyclic::modal::speed_grid(lo, hi, n);
+    let speeds: Vec<f64> = speeds_rpm.iter().map(|s| s * TAU / 60.0).collect();
+    let d = epicyclic::modal::campbell(topo, &speeds)
+        .map_err(|e| anyhow::anyhow!("modes at {} r/min: {}", rpm(e.speed_rad_per_s), e.source))?;
+    let modes = d.frequencies_hz.first().map_or(0, Vec::len);
     let mut csv = String::from("speed_rpm,carrier_speed_rpm");
     for r in 0..modes {
         csv += &format!(",mode_{}_hz", r + 1);
     }
     csv.push('\n');
-    for (speed, carrier, m) in &rows {
-        csv += &format!("{speed},{carrier}");
-        for x in &m.modes {
-            csv += &format!(",{}", x.frequency_hz());
+    for ((speed, carrier), row) in speeds_rpm.iter().zip(&d.carrier_speeds_rad_per_s).zip(&d.frequencies_hz) {
+        csv += &format!("{speed},{}", rpm(*carrier));
+        for f in row {
+            csv += &format!(",{f}");
         }
         csv.push('\n');
     }
     std::fs::write(dir.join("campbell.csv"), &csv).context("writing campbell.csv")?;
-    let lines =
-        excitation_lines(topo, &mesh_harmonic_selection(&assemble_topology(topo), SELECTION_HARMONICS));
     let mut lcsv = String::from("excitation,order_hz_per_rpm\n");
-    for l in &lines {
+    for l in &d.lines {
         lcsv += &format!("{},{}\n", l.name, l.order / 60.0);
     }
     std::fs::write(dir.join("campbell_lines.csv"), &lcsv).context("writing campbell_lines.csv")?;
     if plot {
-        let reference = if topo.members.iter().any(|m| m.role == epicyclic::model::topology::RoleKind::Input)
-        {
-            "input speed"
-        } else {
-            "carrier speed"
-        };
-        let top =
-            rows.iter().flat_map(|(_, _, m)| m.modes.iter().map(|x| x.frequency_hz())).fold(0.0, f64::max)
-                * 1.05;
+        let reference = if d.reference_is_input { "input speed" } else { "carrier speed" };
+        let top = d.frequencies_hz.iter().flatten().copied().fold(0.0, f64::max) * 1.05;
         let mut chart = LineChart::new(
             &format!("Campbell diagram — model `{label}`"),
             Axis::new(reference, "r/min").with_range(lo, hi),
             Axis::new("frequency", "Hz").with_range(0.0, top.max(1.0)),
         );
         for r in 0..modes {
-            let pts = rows.iter().map(|(s, _, m)| (*s, m.modes[r].frequency_hz())).collect();
+            let pts = speeds_rpm.iter().zip(&d.frequencies_hz).map(|(s, row)| (*s, row[r])).collect();
             let name = if r == 0 { "modes" } else { "" };
             chart.push(Series::line(name, pts).colored((31, 119, 180)));
         }
-        for l in &lines {
+        let mut bodies = 0;
+        for l in &d.lines {
+            let color = line_color(l, bodies);
+            bodies += usize::from(l.harmonic == 0);
+            let (dash, gap) = line_dash(l.harmonic);
             chart.push(
                 Series::line(&l.name, vec![(lo, l.order * lo / 60.0), (hi, l.order * hi / 60.0)])
-                    .dashed()
-                    .colored((127, 127, 127)),
+                    .dashed_as(dash, gap)
+                    .colored(color),
             );
         }
         chart.write(&dir.join("campbell"))?;

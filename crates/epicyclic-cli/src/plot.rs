@@ -72,6 +72,8 @@ pub struct Series {
     pub line: bool,
     /// Dashed instead of solid line.
     pub dashed: bool,
+    /// Dash and gap lengths [px] of a dashed line (9, 5 unless set by [`Series::dashed_as`]).
+    pub dash: (u32, u32),
     /// Draw a circle on every point.
     pub markers: bool,
     /// Colour; `None` takes the next palette colour.
@@ -81,7 +83,15 @@ pub struct Series {
 impl Series {
     /// A solid line.
     pub fn line(name: &str, points: Vec<(f64, f64)>) -> Self {
-        Self { name: name.to_string(), points, line: true, dashed: false, markers: false, color: None }
+        Self {
+            name: name.to_string(),
+            points,
+            line: true,
+            dashed: false,
+            dash: (9, 5),
+            markers: false,
+            color: None,
+        }
     }
 
     /// Markers only.
@@ -92,6 +102,14 @@ impl Series {
     /// The same series dashed.
     pub fn dashed(mut self) -> Self {
         self.dashed = true;
+        self
+    }
+
+    /// The same series dashed with `dash` px dashes and `gap` px gaps (styles that tell lines of
+    /// one colour apart).
+    pub fn dashed_as(mut self, dash: u32, gap: u32) -> Self {
+        self.dashed = true;
+        self.dash = (dash.max(1), gap.max(1));
         self
     }
 
@@ -300,7 +318,7 @@ fn draw_series<DB: DrawingBackend>(
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let style = rgb.stroke_width(2);
     if s.line && s.dashed {
-        ctx.draw_series(DashedLineSeries::new(s.points.iter().copied(), 9, 5, style))?;
+        ctx.draw_series(DashedLineSeries::new(s.points.iter().copied(), s.dash.0, s.dash.1, style))?;
     } else if s.line {
         ctx.draw_series(LineSeries::new(s.points.iter().copied(), style))?;
     }
@@ -321,9 +339,17 @@ fn draw_legend<DB: DrawingBackend>(
     let mut y = 40;
     for (s, &rgb) in chart.series.iter().zip(colors).filter(|(s, _)| !s.name.is_empty()) {
         let style = rgb.stroke_width(2);
-        if s.line && s.dashed {
+        if s.line && s.dashed && s.dash == (9, 5) {
             area.draw(&PathElement::new(vec![(4, y), (13, y)], style))?;
             area.draw(&PathElement::new(vec![(18, y), (28, y)], style))?;
+        } else if s.line && s.dashed {
+            // the series' own pattern over the 28 px of the sample
+            let (dash, gap) = (s.dash.0 as i32, s.dash.1 as i32);
+            let mut x = 4;
+            while x < 32 {
+                area.draw(&PathElement::new(vec![(x, y), ((x + dash).min(32), y)], style))?;
+                x += dash + gap;
+            }
         } else if s.line {
             area.draw(&PathElement::new(vec![(4, y), (28, y)], style))?;
         }

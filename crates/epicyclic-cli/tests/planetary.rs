@@ -276,3 +276,32 @@ fn sweep_over_the_planet_count_gives_the_run_lsc_of_every_group_and_resumes() {
     assert!(stdout(&again).contains("3 from an earlier run, 0 computed now"), "{}", stdout(&again));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `run` of a planetary model with time-varying mesh stiffness (both meshes rectangular) solves
+/// the periodic steady state by shooting over the carrier-frame mesh period instead of exiting 2:
+/// exit 0, the star's time-varying method name, one LSC per mesh group, pin loads; with a pin
+/// error the planets share unequally. `simulate` takes `steps_per_mesh_period` for it too.
+#[test]
+fn run_of_a_time_varying_planetary_model_is_the_periodic_steady_state() {
+    let tv = [
+        "--set",
+        "planet_set[0].steps[0].meshes[0].stiffness_model=Rectangular",
+        "--set",
+        "planet_set[0].steps[0].meshes[1].stiffness_model=Rectangular",
+    ];
+    let args = [&["run", "--preset", "demo-30-30-90", "--format", "json"][..], &tv, &PIN_ERROR_CASE].concat();
+    let v = json(&args);
+    assert!(v["method"].as_str().expect("method").contains("time-varying stiffness"), "{}", v["method"]);
+    let groups = group_lsc(&v);
+    assert_eq!(groups.len(), 2);
+    assert!(groups.iter().all(|(_, lsc)| *lsc > 1.01 && lsc.is_finite()), "{groups:?}");
+    assert!(v["pin_loads"][0]["lsc"].as_f64().expect("pin lsc") > 1.01);
+    let sim = [
+        &["simulate", "--preset", "demo-30-30-90", "--format", "json", "--t-end", "0.01"][..],
+        &tv,
+        &["--set", "simulation.steps_per_mesh_period=16"],
+    ]
+    .concat();
+    let o = epicyclic(&sim);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

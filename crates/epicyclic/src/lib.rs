@@ -32,9 +32,11 @@ pub mod validity;
 
 mod planetary;
 mod run;
-pub use planetary::{PlanetaryRun, PlanetarySimulationRun};
+pub use planetary::{PlanetaryPeriodic, PlanetaryRun, PlanetarySimulationRun};
 pub use run::{sim_config, sim_config_of, Error, PeriodicRun, RunOptions, SimulationRun, SteadyState};
 mod run_request;
 pub use run_request::{method_label, SimulationRequest};
 mod run_tv;
-pub use run_tv::{TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD};
+pub use run_tv::{
+    has_time_varying_mesh, PlanetaryTimeVaryingRun, TimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD,
+};

@@ -7,7 +7,8 @@ use crate::assembly::{assemble_topology, AssemblyError, System};
 use crate::math::{is_positive_definite, symmetric_eigen, Matrix};
 use crate::model::{SimulationSettings, Topology, TopologySpec};
 use crate::run::{integrate_window, Error, RunOptions, SteadyState};
-use crate::solve::{common_period_s, Observer, RunOutcome, SimConfig, Trajectory};
+use crate::run_tv::{has_time_varying_mesh, PlanetaryTimeVaryingRun, DEFAULT_STEPS_PER_MESH_PERIOD};
+use crate::solve::{common_period_s, fastest_mesh_period_s, Observer, RunOutcome, SimConfig, Trajectory};
 use crate::SimulationRequest;
 
 /// One exact periodic steady-state run of a topology model.
@@ -85,7 +86,8 @@ impl PlanetarySimulationRun {
     ) -> Result<(Topology, System, SimulationSettings, SimConfig), Error> {
         let topology = spec.validate()?;
         let system = assemble_topology(&topology);
-        let mut settings = spec.simulation.settings(common_period_s(&system), None)?;
+        let mut settings =
+            spec.simulation.settings(common_period_s(&system), fastest_mesh_period_s(&system))?;
         let config = request.configure_settings(&mut settings)?;
         Ok((topology, system, settings, config))
     }
@@ -122,7 +124,7 @@ pub(crate) fn free_rotations(system: &System, k: &Matrix) -> usize {
     ev.iter().filter(|&&v| v.abs() <= 1e-10 * top).count()
 }
 
-fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
+pub(crate) fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
     let r = free_rotations(system, &system.stiffness_at_rest());
     if r > 0 {
         let hint = format!(
@@ -136,4 +138,96 @@ fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyErr
         return Err(AssemblyError::Singular { hint });
     }
     Ok(())
+}
+
+/// Carrier speed of the first planet set [rad/s] (0 without a set).
+pub(crate) fn carrier_speed(topology: &Topology) -> f64 {
+    topology.planet_sets.first().map_or(0.0, |_| topology.carrier_speed_rad_per_s(0))
+}
+
+/// The periodic steady state of a topology model by the solver its meshes need (what
+/// `epicyclic run` computes): the exact harmonic solution for constant mesh stiffness
+/// ([`PlanetaryRun`]), monodromy shooting over the carrier-frame mesh period for a time-varying
+/// one ([`PlanetaryTimeVaryingRun`], [`DEFAULT_STEPS_PER_MESH_PERIOD`] steps).
+#[derive(Debug, Clone)]
+pub enum PlanetaryPeriodic {
+    /// Constant stiffness: exact harmonic solution.
+    Exact(PlanetaryRun),
+    /// Time-varying stiffness, linear laws: shooting.
+    TimeVarying(PlanetaryTimeVaryingRun),
+}
+
+impl PlanetaryPeriodic {
+    /// Validates and runs `spec`.
+    pub fn new(spec: &TopologySpec, options: RunOptions) -> Result<Self, Error> {
+        Self::of(spec.validate()?, options)
+    }
+
+    /// Runs a validated topology with the solver its meshes need; `options` samples the exact
+    /// solution (the shooting one is sampled at every step).
+    pub fn of(topology: Topology, options: RunOptions) -> Result<Self, Error> {
+        if has_time_varying_mesh(&topology) {
+            return Ok(Self::TimeVarying(PlanetaryTimeVaryingRun::of(
+                topology,
+                DEFAULT_STEPS_PER_MESH_PERIOD,
+            )?));
+        }
+        Ok(Self::Exact(PlanetaryRun::of(topology, options)?))
+    }
+
+    /// The validated model.
+    pub fn topology(&self) -> &Topology {
+        match self {
+            Self::Exact(r) => &r.topology,
+            Self::TimeVarying(r) => &r.topology,
+        }
+    }
+
+    /// The assembled system.
+    pub fn system(&self) -> &System {
+        match self {
+            Self::Exact(r) => &r.system,
+            Self::TimeVarying(r) => &r.system,
+        }
+    }
+
+    /// Load sharing per mesh group.
+    pub fn sharing(&self) -> &LoadSharing {
+        match self {
+            Self::Exact(r) => &r.steady.sharing,
+            Self::TimeVarying(r) => &r.sharing,
+        }
+    }
+
+    /// Sample times over one common period [s].
+    pub fn times_s(&self) -> &[f64] {
+        match self {
+            Self::Exact(r) => &r.steady.times_s,
+            Self::TimeVarying(r) => &r.times_s,
+        }
+    }
+
+    /// Mesh forces at the sample times [N] (row per sample).
+    pub fn mesh_forces_n(&self) -> &[Vec<f64>] {
+        match self {
+            Self::Exact(r) => &r.steady.mesh_forces_n,
+            Self::TimeVarying(r) => &r.mesh_forces_n,
+        }
+    }
+
+    /// Common period T_c [s].
+    pub fn period_s(&self) -> f64 {
+        match self {
+            Self::Exact(r) => r.steady.solution.period_s,
+            Self::TimeVarying(r) => r.solution.period_s,
+        }
+    }
+
+    /// Pin-load sharing per planet set, or why it is undefined.
+    pub fn pin_loads(&self) -> &Result<Vec<PinLoadSharing>, AnalysisError> {
+        match self {
+            Self::Exact(r) => &r.pin_loads,
+            Self::TimeVarying(r) => &r.pin_loads,
+        }
+    }
 }

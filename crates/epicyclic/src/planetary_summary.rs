@@ -6,7 +6,8 @@
 
 use crate::analysis::{LoadSharing, PinLoadSharing};
 use crate::model::Topology;
-use crate::planetary::{PlanetaryRun, PlanetarySimulationRun};
+use crate::planetary::{PlanetaryPeriodic, PlanetaryRun, PlanetarySimulationRun};
+use crate::run_tv::PlanetaryTimeVaryingRun;
 use crate::solve::RunOutcome;
 use crate::validity::tension_warnings;
 use serde::Serialize;
@@ -121,14 +122,37 @@ impl<'a> PlanetarySummary<'a> {
 
     /// The summary of an exact periodic run (`epicyclic run`).
     pub fn periodic(model: String, run: &'a PlanetaryRun) -> Self {
-        let mut summary =
+        let summary =
             Self::new(model, EXACT_METHOD, &run.topology, run.system.dof_count(), Ok(&run.steady.sharing));
-        match &run.pin_loads {
-            Ok(p) if !p.is_empty() => summary.pin_loads = Some(p),
-            Ok(_) => {}
-            Err(e) => summary.warnings.push(format!("pin-load sharing undefined: {e}")),
+        summary.with_pin_loads(&run.pin_loads)
+    }
+
+    /// The summary of a periodic run with time-varying mesh stiffness (`epicyclic run`), named
+    /// as the star's ([`crate::summary::TIME_VARYING_METHOD`]).
+    pub fn time_varying(model: String, run: &'a PlanetaryTimeVaryingRun) -> Self {
+        let method = crate::summary::TIME_VARYING_METHOD;
+        let summary = Self::new(model, method, &run.topology, run.system.dof_count(), Ok(&run.sharing));
+        summary.with_pin_loads(&run.pin_loads)
+    }
+
+    /// The summary of whichever periodic run `epicyclic run` made.
+    pub fn of_periodic(model: String, run: &'a PlanetaryPeriodic) -> Self {
+        match run {
+            PlanetaryPeriodic::Exact(r) => Self::periodic(model, r),
+            PlanetaryPeriodic::TimeVarying(r) => Self::time_varying(model, r),
         }
-        summary
+    }
+
+    fn with_pin_loads(
+        mut self,
+        pins: &'a Result<Vec<PinLoadSharing>, crate::analysis::AnalysisError>,
+    ) -> Self {
+        match pins {
+            Ok(p) if !p.is_empty() => self.pin_loads = Some(p),
+            Ok(_) => {}
+            Err(e) => self.warnings.push(format!("pin-load sharing undefined: {e}")),
+        }
+        self
     }
 
     /// The summary of a time integration with its solver statistics (`epicyclic simulate`): the

@@ -10,7 +10,7 @@
 use crate::assembly::System;
 
 mod pin_load;
-pub use pin_load::{pin_load_sharing, PinLoadSharing};
+pub use pin_load::{pin_load_sharing, pin_load_sharing_from, tangential_bearing_elements, PinLoadSharing};
 
 /// Errors of the analysis layer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -44,6 +44,12 @@ fn bearing_elements(system: &System) -> Vec<Vec<Vec<usize>>> {
     out
 }
 
+/// The tangential bearing elements of every planet of every set, flattened (the elements a
+/// solver must observe for [`pin_load_sharing_from`]).
+pub fn tangential_bearing_elements(system: &System) -> Vec<usize> {
+    bearing_elements(system).into_iter().flatten().flatten().collect()
+}
+
 /// Pin-load sharing of every planet set of `system` from the periodic `solution` at `times_s`.
 /// A set without tangential bearing stiffness (rigid pins are not modelled as elements) is
 /// skipped; a set whose total pin force vanishes at a sample is an error (the ratio is undefined).
@@ -54,6 +60,25 @@ pub fn pin_load_sharing(
 ) -> Result<Vec<PinLoadSharing>, AnalysisError> {
     let n = system.dof_count();
     let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
+    let mut at = usize::MAX;
+    pin_load_sharing_from(system, times_s, |k, e| {
+        if k != at {
+            solution.state_into(times_s[k], &mut q, &mut v);
+            at = k;
+        }
+        let el = &system.elements[e];
+        el.stiffness_n_per_m * el.g.dot(&q) + el.damping_ns_per_m * el.g.dot(&v)
+    })
+}
+
+/// Pin-load sharing from the force `element_force(k, e)` [N] of structural element `e` at sample
+/// k (time `times_s[k]`), for any solution that can give it (the exact periodic one, the
+/// time-varying shooting one); the rules of [`pin_load_sharing`].
+pub fn pin_load_sharing_from(
+    system: &System,
+    times_s: &[f64],
+    mut element_force: impl FnMut(usize, usize) -> f64,
+) -> Result<Vec<PinLoadSharing>, AnalysisError> {
     let sets = bearing_elements(system);
     let mut out = Vec::new();
     for (s, planets) in sets.iter().enumerate() {
@@ -63,17 +88,9 @@ pub fn pin_load_sharing(
         let count = planets.len();
         let (mut max, mut min, mut sum) = (vec![f64::MIN; count], vec![f64::MAX; count], vec![0.0; count]);
         let mut forces = Vec::with_capacity(count);
-        for &t in times_s {
-            solution.state_into(t, &mut q, &mut v);
+        for (k, &t) in times_s.iter().enumerate() {
             forces.clear();
-            forces.extend(planets.iter().map(|els| {
-                els.iter()
-                    .map(|&e| {
-                        let el = &system.elements[e];
-                        el.stiffness_n_per_m * el.g.dot(&q) + el.damping_ns_per_m * el.g.dot(&v)
-                    })
-                    .sum::<f64>()
-            }));
+            forces.extend(planets.iter().map(|els| els.iter().map(|&e| element_force(k, e)).sum::<f64>()));
             let total: f64 = forces.iter().sum();
             if total == 0.0 || !total.is_finite() {
                 return Err(AnalysisError::UndefinedLsc {

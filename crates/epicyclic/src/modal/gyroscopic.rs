@@ -64,6 +64,19 @@ pub struct TrainMode {
     pub central_translational: f64,
     /// Share on central u, z.
     pub central_rotational: f64,
+    /// Mode shape φ over the n DOFs (row i is the DOF `System::dof_name(i)`), normalised to
+    /// φᴴ M φ = 1 with its largest component real and positive. At Ω_c = 0 (and for rigid-body
+    /// modes) it is real (imaginary parts exactly 0) and the shapes are M-orthonormal; at Ω_c ≠ 0
+    /// it is the complex gyroscopic shape (q = Re(φ e^{iωt}) in the carrier frame). Not part of the
+    /// JSON (`serde(skip)`).
+    #[serde(skip)]
+    pub shape: Vec<Complex>,
+    /// Modal damping ratio ζ [-]: at Ω_c = 0 φᵀ C φ / (2ω) of the undamped mode (exact when C is
+    /// diagonal in the modes, e.g. C = βK gives ζ = βω/2), at Ω_c ≠ 0 −Re λ / |λ| of the
+    /// gyroscopic eigenvalue λ (which includes C). `None` for a rigid-body mode. Not part of the
+    /// JSON.
+    #[serde(skip)]
+    pub damping_ratio: Option<f64>,
 }
 
 /// The modes of a train at one carrier speed.
@@ -105,22 +118,24 @@ pub fn train_modes(system: &System) -> Result<TrainModes, ModalError> {
     let rigid: Vec<usize> = (0..n).filter(|&r| lam[r].abs() <= RIGID_TOL * top).collect();
     let flex: Vec<usize> = (0..n).filter(|r| !rigid.contains(r)).collect();
     let speed = system.frame.as_ref().and_then(|f| f.body_speed_rad_per_s.first().copied()).unwrap_or(0.0);
-    let mut raw: Vec<(f64, Vec<Complex>)> = Vec::new();
+    let mut raw: Vec<RawMode> = Vec::new();
     let mut max_re = 0.0;
     if system.is_symmetric() && speed == 0.0 {
         for &r in &flex {
             if lam[r] < 0.0 {
                 return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[r] });
             }
-            let v = (0..n).map(|i| Complex { re: s[i] * psi.get(i, r), im: 0.0 }).collect();
-            raw.push((lam[r].sqrt(), v));
+            let w = lam[r].sqrt();
+            let v = real_shape(&s, &psi, r);
+            let zeta = modal_damping(system.damping_eff(), &v, w);
+            raw.push(RawMode { w, shape: v, zeta: Some(zeta) });
         }
     } else {
         max_re = gyroscopic(system, &s, (&lam, &psi), &flex, &mut raw)?;
     }
-    raw.sort_by(|a, b| a.0.total_cmp(&b.0));
+    raw.sort_by(|a, b| a.w.total_cmp(&b.w));
     let mut modes: Vec<TrainMode> = Vec::new();
-    for (i, _) in rigid.iter().enumerate() {
+    for (i, &r) in rigid.iter().enumerate() {
         modes.push(TrainMode {
             index: i,
             frequency_rad_per_s: 0.0,
@@ -130,16 +145,71 @@ pub fn train_modes(system: &System) -> Result<TrainModes, ModalError> {
             whirl: None,
             central_translational: 0.0,
             central_rotational: 1.0,
+            shape: real_shape(&s, &psi, r),
+            damping_ratio: None,
         });
     }
     classify_groups(system, &raw, speed, !rigid.is_empty(), &mut modes);
-    super::check_finite_modes(modes.iter().map(|m| (m.frequency_rad_per_s, None, &[][..])))?;
+    super::check_finite_modes(modes.iter().map(|m| (m.frequency_rad_per_s, m.damping_ratio, &[][..])))?;
+    if let Some(m) = modes.iter().find(|m| m.shape.iter().any(|z| !(z.re.is_finite() && z.im.is_finite()))) {
+        return Err(ModalError::NonFinite(format!(
+            "the mode shape of mode {} (natural frequency {} rad/s): check for a mass or stiffness many orders of magnitude from the others",
+            m.index + 1,
+            m.frequency_rad_per_s
+        )));
+    }
     Ok(TrainModes {
         carrier_speed_rad_per_s: speed,
         rigid_body: rigid.len(),
         modes,
         max_real_part_ratio: max_re,
     })
+}
+
+/// A mode before classification: frequency [rad/s], shape, damping ratio.
+struct RawMode {
+    w: f64,
+    shape: Vec<Complex>,
+    zeta: Option<f64>,
+}
+
+/// φ = S ψ_r of column r of the orthonormal basis ψ of S K S: M-orthonormal, real; the sign
+/// making its largest component positive.
+fn real_shape(s: &[f64], psi: &Matrix, r: usize) -> Vec<Complex> {
+    let v: Vec<f64> = (0..s.len()).map(|i| s[i] * psi.get(i, r)).collect();
+    let big = v.iter().copied().fold(0.0_f64, |a, x| if x.abs() > a.abs() { x } else { a });
+    let sign = if big < 0.0 { -1.0 } else { 1.0 };
+    v.iter().map(|&x| Complex { re: sign * x, im: 0.0 }).collect()
+}
+
+/// ζ = φᵀ C φ / (2ω) of a real, M-normalised shape.
+fn modal_damping(c: &Matrix, phi: &[Complex], w: f64) -> f64 {
+    let n = phi.len();
+    let mut q = 0.0;
+    for j in 0..n {
+        for i in 0..n {
+            q += phi[i].re * c.get(i, j) * phi[j].re;
+        }
+    }
+    q / (2.0 * w)
+}
+
+/// φ scaled to φᴴ M φ = 1 and turned so that its largest component is real and positive.
+fn normalised(system: &System, phi: Vec<Complex>) -> Vec<Complex> {
+    let norm: f64 = phi.iter().zip(&system.mass).map(|(z, m)| m * z.norm_sqr()).sum::<f64>().sqrt();
+    let Some(at) = (0..phi.len()).max_by(|&i, &j| phi[i].norm_sqr().total_cmp(&phi[j].norm_sqr())) else {
+        return phi;
+    };
+    let a = phi[at].abs();
+    if norm == 0.0 || a == 0.0 {
+        return phi;
+    }
+    // multiply by conj(φ_at)/|φ_at| / norm; the largest entry is then |φ_at|/norm, exactly real
+    let (cr, ci) = (phi[at].re / (a * norm), -phi[at].im / (a * norm));
+    let mut out: Vec<Complex> =
+        phi.iter().map(|z| Complex { re: z.re * cr - z.im * ci, im: z.re * ci + z.im * cr }).collect();
+    out[at] = Complex { re: a / norm, im: 0.0 };
+    out
 }
 
 fn inverse_sqrt_mass(system: &System) -> Result<Vec<f64>, ModalError> {
@@ -198,7 +268,7 @@ fn gyroscopic(
     s: &[f64],
     (lam, psi): (&[f64], &Matrix),
     flex: &[usize],
-    out: &mut Vec<(f64, Vec<Complex>)>,
+    out: &mut Vec<RawMode>,
 ) -> Result<f64, ModalError> {
     let n = system.dof_count();
     let r = flex.len();
@@ -234,7 +304,8 @@ fn gyroscopic(
                 Complex { re: s[i] * re, im: s[i] * im }
             })
             .collect();
-        out.push((lam.im, phi));
+        let zeta = -lam.re / lam.abs().max(f64::MIN_POSITIVE);
+        out.push(RawMode { w: lam.im, shape: normalised(system, phi), zeta: Some(zeta) });
     }
     Ok(max_re)
 }
@@ -282,7 +353,7 @@ fn whirl(system: &System, phi: &[Complex]) -> Whirl {
 
 fn classify_groups(
     system: &System,
-    raw: &[(f64, Vec<Complex>)],
+    raw: &[RawMode],
     speed: f64,
     has_rigid: bool,
     modes: &mut Vec<TrainMode>,
@@ -290,10 +361,10 @@ fn classify_groups(
     let mut start = 0;
     let mut group = usize::from(has_rigid);
     while start < raw.len() {
-        let w0 = raw[start].0;
+        let w0 = raw[start].w;
         let end =
-            (start..raw.len()).find(|&r| (raw[r].0 - w0).abs() > GROUP_TOL * raw[r].0).unwrap_or(raw.len());
-        let shapes: Vec<&Vec<Complex>> = raw[start..end].iter().map(|(_, v)| v).collect();
+            (start..raw.len()).find(|&r| (raw[r].w - w0).abs() > GROUP_TOL * raw[r].w).unwrap_or(raw.len());
+        let shapes: Vec<&Vec<Complex>> = raw[start..end].iter().map(|m| &m.shape).collect();
         let (xy, uz) = shares(system, &shapes);
         let class = match (xy <= SHARE_TOL, uz <= SHARE_TOL) {
             (true, true) => TrainModeClass::Planet,
@@ -301,17 +372,20 @@ fn classify_groups(
             (false, true) => TrainModeClass::Translational,
             (false, false) => TrainModeClass::Mixed,
         };
-        for (w, phi) in &raw[start..end] {
-            let whirl = (class == TrainModeClass::Translational && speed != 0.0).then(|| whirl(system, phi));
+        for m in &raw[start..end] {
+            let whirl =
+                (class == TrainModeClass::Translational && speed != 0.0).then(|| whirl(system, &m.shape));
             modes.push(TrainMode {
                 index: modes.len(),
-                frequency_rad_per_s: *w,
+                frequency_rad_per_s: m.w,
                 multiplicity: end - start,
                 group,
                 class,
                 whirl,
                 central_translational: xy,
                 central_rotational: uz,
+                shape: m.shape.clone(),
+                damping_ratio: m.zeta,
             });
         }
         group += 1;

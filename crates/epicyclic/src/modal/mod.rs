@@ -49,6 +49,7 @@
 //! assert_eq!((lowest.class, modal.modes[1].multiplicity), (ModeClass::RotationalAxial, 2));
 //! ```
 
+mod campbell;
 mod classify;
 mod damped;
 mod gyroscopic;
@@ -56,11 +57,14 @@ mod resonance;
 mod selection;
 mod undamped;
 
+pub use campbell::{campbell, excitation_lines, speed_grid, CampbellDiagram, CampbellError, CampbellLine};
 pub use classify::{classify, group_by_frequency};
 pub use damped::DampedEigenvalue;
 pub use gyroscopic::{train_modes, TrainMode, TrainModeClass, TrainModes, Whirl};
 pub use resonance::{train_excitations, Crossing, Excitation, ExcitationKind, ResonanceMap};
-pub use selection::{mesh_harmonic_selection, GroupSelection, HarmonicSelection};
+pub use selection::{
+    mesh_harmonic_selection, snap_cycle, GroupSelection, HarmonicSelection, REPORTED_MESH_HARMONICS,
+};
 pub use undamped::{undamped_modes, UndampedModes};
 
 use crate::assembly::System;

@@ -9,6 +9,17 @@ use crate::assembly::System;
 use crate::gear::phasing::ExcitedClass;
 use std::f64::consts::TAU;
 
+/// Mesh harmonics l = 1..=this in the selection report of `epicyclic modes` and the Python
+/// package's `modes()` (and the mesh lines of the Campbell diagram).
+pub const REPORTED_MESH_HARMONICS: u32 = 5;
+
+/// A cycle variable within this of a simple fraction k/d (d ≤ [`SNAP_DENOMINATOR`]) is reported
+/// as that fraction: the phases of identical, equally spaced planets are exact fractions (z k / N
+/// cycles) that round-off of z ψ / 2π leaves at 1e-15 off.
+const SNAP_TOL: f64 = 1e-12;
+/// Largest denominator a reported phase is snapped to.
+const SNAP_DENOMINATOR: u32 = 64;
+
 /// Amplitude share below which a content counts as absent: the sums cancel exactly in exact
 /// arithmetic, so what is left is round-off of N unit phasors (≈ N · 1e-16).
 const CONTENT_TOL: f64 = 1e-9;
@@ -33,7 +44,10 @@ pub struct HarmonicSelection {
 pub struct GroupSelection {
     /// Group (stage) name, e.g. `sun–p`.
     pub group: String,
-    /// Mesh-cycle variable τ_n of each planet's mesh at t = 0 [cycles].
+    /// Mesh-cycle variable τ_n of each planet's mesh at t = 0 [cycles, 0 ≤ τ < 1]. A value
+    /// within 1e-12 cycles of a fraction k/d with d ≤ 64 is reported as that fraction (0, 1/2,
+    /// 2/3, …), so an exact 0 prints as 0, not 1.8e-15; the shares are computed from the
+    /// unrounded values.
     pub phases: Vec<f64>,
     /// Harmonics 1..=L.
     pub harmonics: Vec<HarmonicSelection>,
@@ -61,9 +75,26 @@ pub fn mesh_harmonic_selection(system: &System, harmonics: u32) -> Vec<GroupSele
                     }
                 })
                 .collect();
-            GroupSelection { group: st.name.clone(), phases, harmonics: list }
+            GroupSelection {
+                group: st.name.clone(),
+                phases: phases.into_iter().map(snap_cycle).collect(),
+                harmonics: list,
+            }
         })
         .collect()
+}
+
+/// τ rounded to the nearest fraction k/d (d ≤ 64) when it lies within 1e-12 cycles of it, taken
+/// modulo 1 (a cycle variable of 1 − 1e-15 is 0).
+pub fn snap_cycle(tau: f64) -> f64 {
+    for d in 1..=SNAP_DENOMINATOR {
+        let d = f64::from(d);
+        let k = (tau * d).round();
+        if (tau - k / d).abs() <= SNAP_TOL {
+            return (k / d).rem_euclid(1.0) + 0.0;
+        }
+    }
+    tau
 }
 
 fn classify(rotational: f64, translational: f64) -> ExcitedClass {

@@ -39,11 +39,25 @@ pub(crate) fn override_serde<T: Serialize + DeserializeOwned>(
     path: &str,
     value: &str,
 ) -> Result<T, ModelError> {
+    override_serde_checked(spec, path, value, |_| None)
+}
+
+/// [`override_serde`] with `check` run on the edited tree before it is re-read: a mistake the
+/// strict parser would only report tersely (a member given two roles) gets `check`'s error.
+pub(crate) fn override_serde_checked<T: Serialize + DeserializeOwned>(
+    spec: &T,
+    path: &str,
+    value: &str,
+    check: impl Fn(&Table) -> Option<ModelError>,
+) -> Result<T, ModelError> {
     let fail = |reason: String| ModelError::Override { assignment: format!("{path}={value}"), reason };
     let text = toml::to_string(spec).map_err(|e| ModelError::Parse(e.to_string()))?;
     let mut root: Table = toml::from_str(&text).map_err(|e| fail(e.to_string()))?;
     let new_value = parse_value(value);
     set_path(&mut root, path, new_value).map_err(fail)?;
+    if let Some(e) = check(&root) {
+        return Err(e);
+    }
     Value::Table(root).try_into().map_err(|e: toml::de::Error| fail(e.to_string()))
 }
 

@@ -645,8 +645,9 @@ impl SimulationSpec {
     /// The validated settings of a model whose common period is `common_period_s` [s] (the window
     /// of `window_periods` periods from `window_start_s` unless `window_end_s` is given). A train
     /// without a finite common period (at rest) needs `window_end_s`. `fastest_mesh_period_s` [s]
-    /// is what `steps_per_mesh_period` divides; a model form that cannot give it (`None`, the
-    /// topology form in this version) refuses that field.
+    /// is what `steps_per_mesh_period` divides (the star's from its tooth numbers, a topology
+    /// model's from its System, `solve::fastest_mesh_period_s`); `None` (no toothed mesh) refuses
+    /// that field.
     pub fn settings(
         &self,
         common_period_s: f64,
@@ -718,7 +719,7 @@ impl SimulationSpec {
             return Err(invalid(
                 "simulation.steps_per_mesh_period",
                 n,
-                "is taken by star-form models only in this version: give simulation.dt_s",
+                "needs a mesh with teeth (lumped meshes have no mesh cycle): give simulation.dt_s",
             ));
         };
         Ok(dt.min(period / f64::from(n)))

@@ -73,3 +73,28 @@ pub fn fundamental_ratio(ratios: &[(i64, i64)]) -> f64 {
     }
     g.max(1) as f64 / l as f64
 }
+
+/// The period of the fastest mesh of the system [s]: mesh m is clocked by rotor r_m (a speed ratio
+/// n_r/d_r of the input, relative to the carrier in a planetary train) with the signed tooth count
+/// z_m of its clocking gear (`StiffnessVariation::teeth_factor`), so its mesh frequency is
+/// |z_m n_r / d_r| Ω_I (PLANETARY §6.3: z_h |Ω_h − Ω_c|), whatever its stiffness shape. The largest
+/// ratio is chosen exactly (integer cross-multiplication) and rounded once, so
+/// T = 2π / (|Ω_I| fl(|z n| / d)). `None` when no mesh has teeth (lumped meshes have no mesh
+/// cycle) or the input is at rest.
+pub fn fastest_mesh_period_s(system: &crate::assembly::System) -> Option<f64> {
+    let fastest = system
+        .meshes
+        .iter()
+        .filter(|m| m.variation.teeth_factor != 0.0)
+        .map(|m| {
+            let r = &system.rotors[m.variation.rotor];
+            (
+                (m.variation.teeth_factor.round() as i128 * i128::from(r.ratio_num)).abs(),
+                i128::from(r.ratio_den).abs(),
+            )
+        })
+        .filter(|&(n, d)| n != 0 && d != 0)
+        .max_by(|a, b| (a.0 * b.1).cmp(&(b.0 * a.1)))?;
+    let speed = system.drive.speed_rad_per_s.abs();
+    (speed > 0.0).then(|| std::f64::consts::TAU / (speed * (fastest.0 as f64 / fastest.1 as f64)))
+}

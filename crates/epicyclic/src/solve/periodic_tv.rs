@@ -17,7 +17,7 @@
 //! the same step tends to.
 
 use super::SolveError;
-use crate::assembly::System;
+use crate::assembly::{SparseVector, System};
 use crate::math::{Lu, LuWorkspace, Matrix};
 
 const GAMMA: f64 = 0.5;
@@ -32,10 +32,14 @@ pub struct TimeVaryingPeriodic {
     pub mesh_period_s: f64,
     /// Newmark steps per mesh period N.
     pub steps_per_mesh_period: usize,
-    /// gᵀq₀ and gᵀq̇₀ of the constant-forcing part at each step j = 0…N−1, per mesh.
+    /// gᵀq₀ and gᵀq̇₀ of the constant-forcing part at each step j = 0…N−1, per mesh, then per
+    /// observed element.
     mean: Vec<Vec<(f64, f64)>>,
-    /// Per rotating frame: λ_r and the complex gᵀz_r, gᵀż_r at each step, per mesh.
+    /// Per rotating frame: λ_r and the complex gᵀz_r, gᵀż_r at each step, per mesh, then per
+    /// observed element.
     harmonics: Vec<FrameResponse>,
+    /// Structural elements whose deflections were recorded too (indices into `System::elements`).
+    elements: Vec<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -205,6 +209,19 @@ pub fn mesh_period_s(system: &System) -> f64 {
 impl TimeVaryingPeriodic {
     /// Solves the periodic steady state with `steps` Newmark steps per mesh period.
     pub fn solve(system: &System, steps: usize) -> Result<Self, SolveError> {
+        Self::solve_observing(system, steps, &[])
+    }
+
+    /// As [`TimeVaryingPeriodic::solve`], also recording the deflections of the structural
+    /// `elements` (indices into `System::elements`, e.g. the planet bearings) at every step, for
+    /// [`TimeVaryingPeriodic::element_force_at_step`]. The mesh results are the same numbers.
+    pub fn solve_observing(system: &System, steps: usize, elements: &[usize]) -> Result<Self, SolveError> {
+        if let Some(&e) = elements.iter().find(|&&e| e >= system.elements.len()) {
+            return Err(SolveError::BadRequest(format!(
+                "element {e} observed, but the system has {} elements",
+                system.elements.len()
+            )));
+        }
         if !system.meshes.iter().all(|m| m.law.is_linear()) || !system.drive.is_steady() {
             return Err(SolveError::BadRequest(
                 "the periodic solution with time-varying stiffness needs linear meshes at constant speed and \
@@ -261,7 +278,6 @@ impl TimeVaryingPeriodic {
             })
             .collect();
         let kinds2 = kinds[2 * n..].to_vec();
-        let m = system.meshes.len();
         let mut mean = Vec::with_capacity(steps);
         let mut frames: Vec<FrameResponse> = rotors
             .iter()
@@ -273,11 +289,16 @@ impl TimeVaryingPeriodic {
                 }
             })
             .collect();
+        // the recorded vectors: every mesh, then the observed elements
+        let vectors: Vec<&SparseVector> = system
+            .meshes
+            .iter()
+            .map(|mesh| &mesh.g)
+            .chain(elements.iter().map(|&e| &system.elements[e].g))
+            .collect();
+        let m = vectors.len();
         pass.run(&mut second, &kinds2, |_, cols| {
-            let proj = |c: &Vec<f64>, mesh: usize| {
-                let g = &system.meshes[mesh].g;
-                (g.dot(&c[..n]), g.dot(&c[n..2 * n]))
-            };
+            let proj = |c: &Vec<f64>, i: usize| (vectors[i].dot(&c[..n]), vectors[i].dot(&c[n..2 * n]));
             mean.push((0..m).map(|i| proj(&cols[0], i)).collect());
             for (k, fr) in frames.iter_mut().enumerate() {
                 let (re, im) = (&cols[1 + 2 * k], &cols[2 + 2 * k]);
@@ -291,7 +312,14 @@ impl TimeVaryingPeriodic {
                 );
             }
         })?;
-        Ok(Self { period_s, mesh_period_s, steps_per_mesh_period: steps, mean, harmonics: frames })
+        Ok(Self {
+            period_s,
+            mesh_period_s,
+            steps_per_mesh_period: steps,
+            mean,
+            harmonics: frames,
+            elements: elements.to_vec(),
+        })
     }
 
     /// Step length Δt = T_m / N [s].
@@ -304,18 +332,40 @@ impl TimeVaryingPeriodic {
         (self.period_s / self.step_s()).round() as usize
     }
 
+    /// gᵀq and gᵀq̇ of recorded vector `i` (meshes first, then the observed elements) at global
+    /// step `step`, with the frame powers λ_r^cycle of that step.
+    fn projection(&self, step: usize, powers: &[(f64, f64)], i: usize) -> (f64, f64) {
+        let j = step % self.steps_per_mesh_period;
+        let (mut d, mut dd) = self.mean[j][i];
+        for (h, &(pr, pi)) in self.harmonics.iter().zip(powers) {
+            let [zr, zi, vr, vi] = h.deflection[j][i];
+            d += pr * zi + pi * zr;
+            dd += pr * vi + pi * vr;
+        }
+        (d, dd)
+    }
+
+    fn powers(&self, step: usize) -> Vec<(f64, f64)> {
+        let cycle = step / self.steps_per_mesh_period;
+        self.harmonics.iter().map(|h| complex_pow(h.lambda, cycle)).collect()
+    }
+
+    /// Force k δ + c δ̇ [N] of structural element `element` (one passed to
+    /// [`TimeVaryingPeriodic::solve_observing`]) at global step `step`; `None` for an element that
+    /// was not observed.
+    pub fn element_force_at_step(&self, system: &System, step: usize, element: usize) -> Option<f64> {
+        let slot = self.elements.iter().position(|&e| e == element)?;
+        let (d, dd) = self.projection(step, &self.powers(step), system.meshes.len() + slot);
+        let el = &system.elements[element];
+        Some(el.stiffness_n_per_m * d + el.damping_ns_per_m * dd)
+    }
+
     /// Mesh forces F_m = k̄ s_m(t) δ + c δ̇ at global step `step` (t = step Δt) into `out` [N].
     pub fn mesh_forces_at_step(&self, system: &System, step: usize, out: &mut [f64]) {
         let t = step as f64 * self.step_s();
-        let (cycle, j) = (step / self.steps_per_mesh_period, step % self.steps_per_mesh_period);
-        let powers: Vec<(f64, f64)> = self.harmonics.iter().map(|h| complex_pow(h.lambda, cycle)).collect();
+        let powers = self.powers(step);
         for (m, o) in out.iter_mut().enumerate() {
-            let (mut d, mut dd) = self.mean[j][m];
-            for (h, &(pr, pi)) in self.harmonics.iter().zip(&powers) {
-                let [zr, zi, vr, vi] = h.deflection[j][m];
-                d += pr * zi + pi * zr;
-                dd += pr * vi + pi * vr;
-            }
+            let (d, dd) = self.projection(step, &powers, m);
             let (e, de) = system.mesh_error(m, t);
             let mesh = &system.meshes[m];
             *o = mesh.stiffness_n_per_m * system.stiffness_factor(m, t) * (d + e)

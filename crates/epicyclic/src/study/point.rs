@@ -5,7 +5,7 @@ use crate::analysis::LoadSharing;
 use crate::model::{Document, GearTrain, SimulationSettings, TrainSpec};
 use crate::solve::{Method, NullObserver, SimConfig};
 use crate::{
-    sim_config, sim_config_of, Error, PeriodicRun, PlanetaryRun, PlanetarySimulationRun, RunOptions,
+    sim_config, sim_config_of, Error, PeriodicRun, PlanetaryPeriodic, PlanetarySimulationRun, RunOptions,
     SimulationRun,
 };
 use serde::Serialize;
@@ -115,7 +115,7 @@ pub fn simulation_config_of(s: &SimulationSettings, method: SweepMethod) -> Opti
 }
 
 /// Validates a model in either form and computes its load sharing with `method`: a topology
-/// model by [`PlanetaryRun`] (exact) or [`PlanetarySimulationRun`] (time integration with its
+/// model by [`PlanetaryPeriodic`] (exact, or shooting for a time-varying mesh stiffness) or [`PlanetarySimulationRun`] (time integration with its
 /// `[simulation]` settings), a star train by [`evaluate`].
 pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadSharing, Error> {
     let spec = match doc {
@@ -123,7 +123,10 @@ pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadShar
         Document::Topology(spec) => spec,
     };
     if method == SweepMethod::Exact {
-        return Ok(PlanetaryRun::new(spec, RunOptions::default())?.steady.sharing);
+        return match PlanetaryPeriodic::new(spec, RunOptions::default())? {
+            PlanetaryPeriodic::Exact(r) => Ok(r.steady.sharing),
+            PlanetaryPeriodic::TimeVarying(r) => Ok(r.sharing),
+        };
     }
     let (topology, system, settings, _) = PlanetarySimulationRun::prepare(spec, &Default::default())?;
     let config = simulation_config_of(&settings, method).unwrap_or_else(|| sim_config_of(&settings));

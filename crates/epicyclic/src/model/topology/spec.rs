@@ -333,7 +333,13 @@ pub struct PlanetSetSpec {
 impl TopologySpec {
     /// Parses a topology model file; unknown keys are errors.
     pub fn from_toml_str(text: &str) -> Result<Self, crate::model::ModelError> {
-        toml::from_str(text).map_err(|e| crate::model::ModelError::Parse(e.to_string()))
+        toml::from_str(text).map_err(|e| {
+            // a member given two roles: say so plainly instead of serde's "wanted exactly 1 element"
+            toml::from_str::<toml::Table>(text)
+                .ok()
+                .and_then(|t| role_conflict(&t))
+                .unwrap_or_else(|| crate::model::ModelError::Parse(e.to_string()))
+        })
     }
 
     /// Writes the model as TOML.
@@ -344,7 +350,7 @@ impl TopologySpec {
     /// Returns a copy with the field at dotted `path` set to `value` (TOML syntax), re-read by
     /// the strict parser.
     pub fn with_override(&self, path: &str, value: &str) -> Result<Self, crate::model::ModelError> {
-        crate::model::overrides::override_serde(self, path, value)
+        crate::model::overrides::override_serde_checked(self, path, value, role_conflict)
     }
 
     /// Applies `PATH=VALUE` assignments in order.
@@ -357,4 +363,27 @@ impl TopologySpec {
             spec.with_override(path, value)
         })
     }
+}
+
+/// The first `[[member]]` of a model tree whose `role` names more than one role (`held` and
+/// `input`, say): a member is free, held, input or output, one of them. The error names the field
+/// `member[i].role`, the roles given and the member.
+fn role_conflict(root: &toml::Table) -> Option<crate::model::ModelError> {
+    let members = root.get("member")?.as_array()?;
+    members.iter().enumerate().find_map(|(i, m)| {
+        let roles = m.get("role")?.as_table()?;
+        if roles.len() < 2 {
+            return None;
+        }
+        let given: Vec<&str> = roles.keys().map(String::as_str).collect();
+        let name = m.get("name").and_then(toml::Value::as_str).unwrap_or("?");
+        Some(crate::model::ModelError::Invalid {
+            path: format!("member[{i}].role"),
+            value: given.join(" and "),
+            expected: format!(
+                "member `{name}` is given {} roles: a member is held or input (or output, or free), not both",
+                given.len()
+            ),
+        })
+    })
 }
