@@ -33,6 +33,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(results::run, m)?)?;
     m.add_function(wrap_pyfunction!(results::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(results::modes, m)?)?;
+    m.add_function(wrap_pyfunction!(planetary::campbell, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(monte_carlo::monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(monte_carlo::mc_summary, m)?)?;

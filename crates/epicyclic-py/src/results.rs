@@ -25,7 +25,7 @@ use std::time::{Duration, Instant};
 pub const SIGNAL_INTERVAL: Duration = Duration::from_millis(100);
 
 /// `rows × cols` array from rows of equal length (`cols` given for the empty case).
-fn matrix<'py>(py: Python<'py>, rows: &[Vec<f64>], cols: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn matrix<'py>(py: Python<'py>, rows: &[Vec<f64>], cols: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     let array = Array2::from_shape_vec((rows.len(), cols), flat)
         .map_err(|e| solve_error(format!("internal error: ragged result: {e}")))?;

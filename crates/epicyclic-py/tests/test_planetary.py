@@ -5,6 +5,7 @@ Python and the CLI call the same library code (`model::Document`, `PlanetaryRun`
 `PlanetarySimulationRun`, `PlanetarySummary`, `modal::train_modes`, `study::Sweep`), so the comparisons are exact: equal JSON values (serde
 prints the shortest round-trip float, so an equal parsed value means equal bits), not a tolerance."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -175,3 +176,76 @@ def test_star_only_calls_refuse_a_planetary_model_clearly():
     # so, not a parse error of the star form
     with pytest.raises(ModelError, match="planetary"):
         epicyclic.monte_carlo(Model.preset("demo-30-30-90"), str(ROOT / "examples" / "tolerances-class5.toml"), samples=4)
+
+
+def test_planetary_mode_shapes_are_m_orthonormal_and_give_the_frequencies(run_cli, tmp_path):
+    # property: at Ω_c = 0 (lin-parker-1999, one rigid-body mode) the shapes are real, ΦᵀMΦ = I
+    # (1e-12: round-off of 18 terms of order 1) and the Rayleigh quotient φᵀKφ/φᵀMφ of each is its
+    # ω² (1e-10 of ω², the spectrum spans six decades); M and K are the CLI's `export-system`
+    # arrays, rows named as `dof_names`; damping ratios are 0 (no damping) and NaN for the
+    # rigid-body mode
+    out = tmp_path / "system.json"
+    done = run_cli("export-system", "--preset", "lin-parker-1999", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    system = json.loads(out.read_text())
+    m = epicyclic.modes(Model.preset("lin-parker-1999"))
+    assert m.dof_names == system["dof_names"]
+    phi = m.shapes
+    n = len(m.dof_names)
+    assert phi.shape == (n, n) and np.iscomplexobj(phi)
+    assert np.all(phi.imag == 0.0)
+    mass = np.diag(system["mass"])
+    stiffness = np.array(system["stiffness"])
+    assert np.max(np.abs(phi.real.T @ mass @ phi.real - np.eye(n))) < 1e-12
+    w2 = (2 * np.pi * m.frequencies_hz) ** 2
+    rayleigh = np.einsum("ij,ik,kj->j", phi.real, stiffness, phi.real)
+    flexible = np.array([c != "rigid-body" for c in m.classes])
+    assert np.all(np.abs(rayleigh[flexible] - w2[flexible]) < 1e-10 * w2[flexible])
+    assert np.all(np.isnan(m.damping_ratios[~flexible])) and np.all(m.damping_ratios[flexible] == 0.0)
+    assert set(m.shape(0)) == set(m.dof_names)
+
+
+def test_planetary_damping_ratios_follow_proportional_damping():
+    # property: with C = βK (every element c = β k) the modes are classically damped, ζ = βω/2
+    # (1e-9: round-off of φᵀCφ)
+    beta = 1e-6
+    model = Model.preset("lin-parker-1999")
+    for path, k in [
+        ("planet_set[0].steps[0].meshes[0]", 5e8),
+        ("planet_set[0].steps[0].meshes[1]", 5e8),
+    ]:
+        model = model.set(f"{path}.damping_ns_per_m", beta * k)
+    model = model.set("planet_set[0].bearing.radial_ns_per_m", beta * 1e8)
+    model = model.set("planet_set[0].bearing.tangential_ns_per_m", beta * 1e8)
+    for i in range(3):
+        model = model.set(f"member[{i}].support.radial_ns_per_m", beta * 1e8)
+    model = model.set("member[1].role.held.torsional_damping_u_ns_per_m", beta * 1e9)
+    m = epicyclic.modes(model)
+    flexible = np.array([c != "rigid-body" for c in m.classes])
+    expected = beta * 2 * np.pi * m.frequencies_hz[flexible] / 2
+    assert np.all(np.abs(m.damping_ratios[flexible] - expected) < 1e-9 * expected)
+
+
+def test_campbell_equals_the_cli_csv(run_cli, tmp_path):
+    # property: epicyclic.campbell is the library's modal::campbell that `modes --campbell` writes,
+    # so every number of campbell.csv and campbell_lines.csv is equal (the CSV prints the shortest
+    # round-trip float); coincident excitation lines are merged, one line naming both meshes
+    done = run_cli("modes", "--preset", "demo-30-30-90", "--campbell", "0:3000:31", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    rows = [line.split(",") for line in (tmp_path / "campbell.csv").read_text().splitlines()]
+    table = np.array([[float(x) for x in r] for r in rows[1:]])
+    c = epicyclic.campbell(Model.preset("demo-30-30-90"), rpm_range=(0, 3000, 31))
+    assert c.reference == "input speed"
+    assert c.speeds_rpm.tolist() == table[:, 0].tolist()
+    assert c.carrier_speeds_rpm.tolist() == table[:, 1].tolist()
+    assert c.frequencies_hz.tolist() == table[:, 2:].tolist()
+    lines = [line.rsplit(",", 1) for line in (tmp_path / "campbell_lines.csv").read_text().splitlines()[1:]]
+    assert [l["name"] for l in c.lines] == [name for name, _ in lines]
+    assert [l["order_hz_per_rpm"] for l in c.lines] == [float(o) for _, o in lines]
+    assert c.lines[2]["name"] == "mesh sun, ring 1× (rotational)" and c.lines[2]["harmonic"] == 1
+    frame = c.frame()
+    assert list(frame.columns) == rows[0] and frame.shape == table.shape
+    with pytest.raises(ModelError):
+        epicyclic.campbell(Model.preset("demo-30-30-90"), rpm_range=(3000, 0, 31))
+    with pytest.raises(ModelError):
+        epicyclic.campbell(Model.preset("paper"))

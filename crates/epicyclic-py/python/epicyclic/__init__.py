@@ -19,11 +19,11 @@ Errors: :class:`ModelError` (a ``ValueError`` with ``.field``) for bad input,
 """
 
 from . import _native
-from ._api import modes, run, simulate, sweep
+from ._api import campbell, modes, run, simulate, sweep
 from ._errors import EpicyclicError, ModelError, SolveError
 from ._model import Model, presets
 from ._monte_carlo import MonteCarloResult, monte_carlo
-from ._results import LoadSharing, ModesResult, RunResult, SimulationResult, TrainModesResult
+from ._results import CampbellResult, LoadSharing, ModesResult, RunResult, SimulationResult, TrainModesResult
 
 __version__ = _native.__version__
 
@@ -33,6 +33,7 @@ __all__ = [
     "run",
     "simulate",
     "modes",
+    "campbell",
     "sweep",
     "monte_carlo",
     "MonteCarloResult",
@@ -40,6 +41,7 @@ __all__ = [
     "SimulationResult",
     "ModesResult",
     "TrainModesResult",
+    "CampbellResult",
     "LoadSharing",
     "EpicyclicError",
     "ModelError",

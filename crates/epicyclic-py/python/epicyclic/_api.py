@@ -1,4 +1,4 @@
-"""The calls: `run`, `simulate`, `modes`, `sweep`."""
+"""The calls: `run`, `simulate`, `modes`, `campbell`, `sweep`."""
 
 from typing import Any, Callable, Dict, Mapping, Optional, Tuple, Union
 
@@ -6,9 +6,9 @@ import numpy as np
 
 from . import _native
 from ._model import Model, as_model
-from ._results import ModesResult, RunResult, SimulationResult, TrainModesResult
+from ._results import CampbellResult, ModesResult, RunResult, SimulationResult, TrainModesResult
 
-__all__ = ["run", "simulate", "modes", "sweep"]
+__all__ = ["run", "simulate", "modes", "campbell", "sweep"]
 
 ModelLike = Union[Model, str, None]
 
@@ -75,6 +75,16 @@ def modes(model: ModelLike = None) -> Union[ModesResult, TrainModesResult]:
     m = as_model(model)
     d = _native.modes(m.to_toml())
     return TrainModesResult._from(d) if m.form == "topology" else ModesResult._from(d)
+
+
+def campbell(model: ModelLike, rpm_range: Tuple[float, float, int] = (0.0, 3000.0, 31)) -> CampbellResult:
+    """The Campbell diagram of a planetary (topology-form) model: the train modes at ``COUNT``
+    reference speeds from ``MIN`` to ``MAX`` r/min (both included), and the excitation lines
+    (``epicyclic modes --campbell MIN:MAX:COUNT``, the same numbers as its ``campbell.csv``).
+    Releases the GIL."""
+    m = as_model(model)
+    lo, hi, count = rpm_range
+    return CampbellResult._from(_native.campbell(m.to_toml(), float(lo), float(hi), int(count)))
 
 
 Grid = Mapping[str, Any]

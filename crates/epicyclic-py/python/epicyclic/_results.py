@@ -205,8 +205,69 @@ class TrainModesResult:
     mesh_harmonics: List[Dict[str, Any]]
     """PLANETARY §9.4: per toothed mesh group, the mode class that each mesh harmonic 1..5
     excites (the ``mesh_harmonics`` of ``epicyclic modes --format json``)."""
+    damping_ratios: np.ndarray
+    """(n,) modal damping ratios ζ [-]: at Ω_c = 0 φᵀCφ/(2ω) of each undamped mode (exact for a
+    modally damped train, e.g. C = βK gives βω/2), at Ω_c ≠ 0 −Re λ/|λ| of the gyroscopic
+    eigenvalue; NaN for a rigid-body mode."""
+    shapes: np.ndarray
+    """(n, n) complex mode shapes as columns (``shapes[:, j]`` is mode j), rows named by
+    ``dof_names``; each normalised to φᴴMφ = 1 with its largest entry real and positive. At
+    Ω_c = 0 they are real (imaginary parts 0) and M-orthonormal (ΦᵀMΦ = I); at Ω_c ≠ 0 the
+    gyroscopic shapes in the carrier frame."""
 
     @classmethod
     def _from(cls, d: Dict[str, Any]) -> "TrainModesResult":
-        fields = {k: d[k] for k in cls.__dataclass_fields__ if k != "mesh_harmonics"}
-        return cls(**fields, mesh_harmonics=json.loads(d["mesh_harmonics_json"]))
+        skip = ("mesh_harmonics", "shapes")
+        fields = {k: d[k] for k in cls.__dataclass_fields__ if k not in skip}
+        shapes = np.asarray(d["shapes_re"]) + 1j * np.asarray(d["shapes_im"])
+        return cls(**fields, mesh_harmonics=json.loads(d["mesh_harmonics_json"]), shapes=shapes)
+
+    def shape(self, mode: int) -> Dict[str, complex]:
+        """Mode ``mode`` (0-based) as ``{dof name: complex amplitude}``."""
+        return dict(zip(self.dof_names, self.shapes[:, mode].tolist()))
+
+
+@dataclass(frozen=True)
+class CampbellResult:
+    """The Campbell diagram of a planetary model (:func:`epicyclic.campbell`, the library's
+    ``modal::campbell``, what ``epicyclic modes --campbell MIN:MAX:COUNT`` writes to
+    ``campbell.csv`` and ``campbell_lines.csv``, the same numbers)."""
+
+    speeds_rpm: np.ndarray
+    """(p,) reference speeds [r/min] (the input member's, or the carrier's without an input)."""
+    carrier_speeds_rpm: np.ndarray
+    """(p,) carrier speed at each point [r/min]."""
+    frequencies_hz: np.ndarray
+    """(p, n) natural frequencies [Hz], one row per speed, modes in ``modes()`` order."""
+    reference: str
+    """``input speed`` or ``carrier speed``: what ``speeds_rpm`` is the speed of."""
+    lines: List[Dict[str, Any]]
+    """Excitation lines (PLANETARY §6.3, §9.4), coincident ones merged and named together:
+    ``name``, ``order_hz_per_rpm`` (frequency = order × speed), ``harmonic`` (mesh harmonic l,
+    0 for once-per-revolution lines), ``class`` (mode class a mesh harmonic excites, or None)."""
+
+    @classmethod
+    def _from(cls, d: Dict[str, Any]) -> "CampbellResult":
+        lines = [
+            {"name": n, "order_hz_per_rpm": o, "harmonic": h, "class": c}
+            for n, o, h, c in zip(
+                d["line_names"], d["line_orders_hz_per_rpm"].tolist(), d["line_harmonics"], d["line_classes"]
+            )
+        ]
+        return cls(
+            speeds_rpm=d["speeds_rpm"],
+            carrier_speeds_rpm=d["carrier_speeds_rpm"],
+            frequencies_hz=d["frequencies_hz"],
+            reference=d["reference"],
+            lines=lines,
+        )
+
+    def frame(self):
+        """The diagram as the CLI's ``campbell.csv`` table: columns ``speed_rpm``,
+        ``carrier_speed_rpm``, ``mode_1_hz`` … (needs pandas)."""
+        import pandas as pd
+
+        data = {"speed_rpm": self.speeds_rpm, "carrier_speed_rpm": self.carrier_speeds_rpm}
+        for j in range(self.frequencies_hz.shape[1]):
+            data[f"mode_{j + 1}_hz"] = self.frequencies_hz[:, j]
+        return pd.DataFrame(data)
