@@ -249,3 +249,26 @@ def test_campbell_equals_the_cli_csv(run_cli, tmp_path):
         epicyclic.campbell(Model.preset("demo-30-30-90"), rpm_range=(3000, 0, 31))
     with pytest.raises(ModelError):
         epicyclic.campbell(Model.preset("paper"))
+
+
+def test_planetary_time_varying_run_equals_the_cli_json(cli_json):
+    # property: a planetary model with time-varying mesh stiffness runs (shooting over the
+    # carrier-frame mesh period, the library's PlanetaryPeriodic) and its summary is the CLI's,
+    # bit for bit; a 10 µm pin error makes the shares unequal
+    mesh = "planet_set[0].steps[0].meshes"
+    fields = [
+        (f"{mesh}[0].stiffness_model", "Rectangular", "Rectangular"),
+        (f"{mesh}[1].stiffness_model", "Rectangular", "Rectangular"),
+        (f"{mesh}[0].damping_ns_per_m", 1e4, "1e4"),
+        (f"{mesh}[1].damping_ns_per_m", 1e4, "1e4"),
+        ("planet_set[0].pin_errors_um", [{"planet": 1, "tangential": 10.0}], "[{planet=1,tangential=10.0}]"),
+    ]
+    args = [a for path, _, text in fields for a in ("--set", f"{path}={text}")]
+    cli = cli_json("run", "--preset", "demo-30-30-90", *args)
+    model = Model.preset("demo-30-30-90")
+    for path, value, _ in fields:
+        model = model.set(path, value)
+    result = epicyclic.run(model)
+    assert "time-varying stiffness" in cli["method"]
+    assert result.summary == cli
+    assert all(g["lsc"] > 1.01 for g in cli["sharing"]["stages"])
