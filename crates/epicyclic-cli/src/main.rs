@@ -8,11 +8,13 @@ mod history_plot;
 mod input;
 mod mc;
 mod mc_design;
+mod mc_missing;
 #[cfg(feature = "parquet")]
 mod mc_parquet;
 mod mc_plot;
 mod mc_report;
 mod mc_store;
+mod mc_summary_pass;
 mod modes;
 mod output;
 mod paper;

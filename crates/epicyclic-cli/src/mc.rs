@@ -3,7 +3,10 @@
 //! The model comes as for `run` (file, `--preset`, `--set`); the tolerance file gives the error
 //! distributions and the `[monte_carlo]` settings, which `--samples`, `--seed` and `--chunk-size`
 //! override. Without `--out` the study runs in memory; with it, records stream to
-//! `DIR/chunks/` and an interrupted run resumes.
+//! `DIR/chunks/` and an interrupted run resumes. When the records would exceed
+//! `--memory-budget-mb`, they are not held: the summary is made in two passes over the chunks
+//! (read back from `--out`, or recomputed without it), bitwise the same as in memory.
+//! `epicyclic mc missing DIR` lists the absent chunks of a study directory (`mc_missing.rs`).
 
 use crate::input::{InputError, ModelArgs};
 use crate::mc_store::{Manifest, RecordFormat, Store};
@@ -30,8 +33,8 @@ pub struct StudyArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Tolerance file (TOML), e.g. examples/tolerances-class5.toml.
-    #[arg(long)]
-    pub tolerances: PathBuf,
+    #[arg(long, required = true)]
+    pub tolerances: Option<PathBuf>,
     /// Seed of the counter-based generator (overrides [monte_carlo].seed).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -42,7 +45,11 @@ pub struct StudyArgs {
 
 /// Arguments of `epicyclic mc`.
 #[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct McArgs {
+    /// `mc missing DIR`: the absent chunks of a study directory.
+    #[command(subcommand)]
+    pub action: Option<crate::mc_missing::McAction>,
     #[command(flatten)]
     pub study: StudyArgs,
     /// Number of samples, e.g. 100000 or 1e5 (overrides [monte_carlo].samples).
@@ -71,6 +78,10 @@ pub struct McArgs {
     /// cross-checks such as bench/mc_numpy_baseline.py.
     #[arg(long)]
     pub export_map: Option<PathBuf>,
+    /// Largest record size [MiB] held in memory; beyond it the summary is made in two passes
+    /// over the chunks (read from --out, or recomputed without it), with the same result.
+    #[arg(long, default_value_t = crate::mc_summary_pass::DEFAULT_BUDGET_MB)]
+    pub memory_budget_mb: f64,
 }
 
 fn default_records() -> RecordFormat {
@@ -107,10 +118,15 @@ pub struct Loaded {
 }
 
 impl StudyArgs {
+    /// The tolerance file (clap requires it unless a subcommand is given).
+    pub fn tolerance_path(&self) -> Result<&std::path::Path> {
+        self.tolerances.as_deref().ok_or_else(|| InputError("--tolerances FILE is required".into()).into())
+    }
+
     /// Loads the model and the tolerance file, applies `--seed`.
     pub fn load(&self) -> Result<Loaded> {
+        let path = self.tolerance_path()?;
         let (spec, train) = self.model.load()?;
-        let path = &self.tolerances;
         let text = std::fs::read_to_string(path)
             .map_err(|e| InputError(format!("cannot read tolerance file {}: {e}", path.display())))?;
         let mut tolerances = ToleranceSpec::from_toml_str(&text)
@@ -142,6 +158,10 @@ pub fn study(loaded: &Loaded) -> Result<MonteCarlo> {
 
 /// Runs `epicyclic mc`.
 pub fn run(args: &McArgs) -> Result<()> {
+    if let Some(action) = &args.action {
+        return crate::mc_missing::run(action);
+    }
+    let budget = crate::mc_summary_pass::budget_bytes(args.memory_budget_mb)?;
     let mut loaded = args.study.load()?;
     let settings = &mut loaded.tolerances.monte_carlo;
     if let Some(s) = &args.samples {
@@ -156,6 +176,10 @@ pub fn run(args: &McArgs) -> Result<()> {
     }
     let samples = mc.model.settings.samples;
     let pool = args.study.pool()?;
+    let in_memory_ok = crate::mc_summary_pass::fits(&mc, samples, budget);
+    let warnings = epicyclic::validity::stiffness_warnings(&loaded.train);
+    crate::input::print_warnings(&warnings);
+    let mut store_kept = None;
     let records = match &args.out {
         Some(dir) => {
             let mut canonical = loaded.tolerances.clone();
@@ -167,16 +191,22 @@ pub fn run(args: &McArgs) -> Result<()> {
             let tol_text = canonical.to_toml_string().map_err(|e| InputError(e.to_string()))?;
             let manifest = Manifest::new(model_text, tol_text, &mc, samples, args.records);
             let store = Store::open(dir, manifest)?;
-            pool.install(|| stream_to(&store, &mc, samples))?
+            let r = pool.install(|| stream_to(&store, &mc, samples, in_memory_ok))?;
+            store_kept = Some(store);
+            r
         }
-        None => pool.install(|| {
+        None if in_memory_ok => pool.install(|| {
             let bar = progress(samples);
             let r = in_memory(&mc, samples, &bar);
             bar.finish_and_clear();
-            r
+            Some(r)
         }),
+        None => None,
     };
-    let summary = summarise(&mc, &records);
+    let summary = match &records {
+        Some(records) => summarise(&mc, records),
+        None => pool.install(|| crate::mc_summary_pass::summarise(&mc, samples, store_kept.as_ref()))?,
+    };
     let shares = linear_shares(&mc, 0);
     let sobol_indices: Option<Vec<SobolIndex>> = match &args.sobol {
         Some(n) => {
@@ -187,12 +217,13 @@ pub fn run(args: &McArgs) -> Result<()> {
     };
     let report = crate::mc_report::Report {
         model: args.study.model.label(),
-        tolerances: args.study.tolerances.display().to_string(),
+        tolerances: args.study.tolerance_path()?.display().to_string(),
         train: &loaded.train,
         mc: &mc,
         summary: &summary,
         linear_shares: &shares,
         sobol: sobol_indices.as_deref(),
+        warnings: &warnings,
     };
     if let Some(dir) = &args.out {
         crate::mc_store::write_atomically(&dir.join("summary.json"), report.to_json()?.as_bytes())?;
@@ -240,17 +271,23 @@ fn concat(mc: &MonteCarlo, parts: Vec<Option<Records>>) -> Records {
 }
 
 /// Keeps the complete chunks in `store`, computes the missing ones (writing each atomically as
-/// it completes) and returns all records in sample order.
-fn stream_to(store: &Store, mc: &MonteCarlo, samples: u64) -> Result<Records> {
+/// it completes) and returns all records in sample order, or `None` (records not held: `keep`
+/// false, the study is larger than the memory budget).
+fn stream_to(store: &Store, mc: &MonteCarlo, samples: u64, keep: bool) -> Result<Option<Records>> {
     let b = mc.model.settings.chunk_size as u64;
     let count = mc.chunk_count(samples);
     let mut parts: Vec<Option<Records>> = Vec::with_capacity(count);
+    let mut done = 0;
+    let mut missing = Vec::new();
     for c in 0..count {
         let rows = ((c as u64 + 1) * b).min(samples) - c as u64 * b;
-        parts.push(store.read_chunk(c, rows as usize, &mc.layout)?);
+        let part = store.read_chunk(c, rows as usize, &mc.layout)?;
+        match &part {
+            Some(r) => done += r.rows() as u64,
+            None => missing.push(c),
+        }
+        parts.push(if keep { part } else { None });
     }
-    let missing: Vec<usize> = (0..count).filter(|&c| parts[c].is_none()).collect();
-    let done: u64 = parts.iter().flatten().map(|r| r.rows() as u64).sum();
     let bar = progress(samples);
     bar.set_position(done);
     bar.reset_eta();
@@ -258,10 +295,12 @@ fn stream_to(store: &Store, mc: &MonteCarlo, samples: u64) -> Result<Records> {
     mc.run::<anyhow::Error>(&missing, samples, &|c, r| {
         store.write_chunk(c, &r, &mc.layout)?;
         bar.inc(r.rows() as u64);
-        parts.lock().map_err(|_| anyhow::anyhow!("a worker panicked"))?[c] = Some(r);
+        if keep {
+            parts.lock().map_err(|_| anyhow::anyhow!("a worker panicked"))?[c] = Some(r);
+        }
         Ok(())
     })?;
     bar.finish_and_clear();
     let parts = parts.into_inner().map_err(|_| anyhow::anyhow!("a worker panicked"))?;
-    Ok(concat(mc, parts))
+    Ok(keep.then(|| concat(mc, parts)))
 }

@@ -23,6 +23,8 @@ pub struct Report<'a> {
     pub linear_shares: &'a [GroupShare],
     /// Sobol indices of the stage-1 LSC, when asked.
     pub sobol: Option<&'a [SobolIndex]>,
+    /// Validity warnings on the model (e.g. a mesh stiffness far above the ISO 6336 estimate).
+    pub warnings: &'a [String],
 }
 
 #[derive(Serialize)]
@@ -56,6 +58,13 @@ struct Json<'a> {
         epicyclic::study::monte_carlo::GearKind,
         epicyclic::study::monte_carlo::iso::FlankTolerances,
     )],
+    sobol_stage1_sums: Option<[f64; 2]>,
+    warnings: &'a [String],
+}
+
+/// Σ S_1 and Σ S_T over the groups.
+fn sobol_sums(idx: &[SobolIndex]) -> [f64; 2] {
+    [idx.iter().map(|i| i.first_order).sum(), idx.iter().map(|i| i.total).sum()]
 }
 
 impl Report<'_> {
@@ -98,6 +107,8 @@ impl Report<'_> {
             sources: self.sources(),
             absorbed_sources: self.mc.map.absorbed.iter().map(|(l, _)| l.clone()).collect(),
             gear_tolerances: &self.mc.model.gear_tables,
+            sobol_stage1_sums: self.sobol.map(sobol_sums),
+            warnings: self.warnings,
         };
         Ok(serde_json::to_string_pretty(&j)?)
     }
@@ -174,6 +185,13 @@ impl Report<'_> {
             self.train.stages[0].stiffness_n_per_m,
             self.train.stages[1].stiffness_n_per_m
         );
+        if !self.warnings.is_empty() {
+            let _ = writeln!(m, "## Warnings\n");
+            for w in self.warnings {
+                let _ = writeln!(m, "- {w}");
+            }
+            m.push('\n');
+        }
         let _ = writeln!(m, "## Load-sharing coefficient per stage\n");
         let _ = writeln!(
             m,
@@ -232,14 +250,32 @@ impl Report<'_> {
         if let Some(idx) = self.sobol {
             let _ = writeln!(
                 m,
-                "\nSobol indices of the stage-1 LSC (pick-freeze; Janon first order, Jansen total):\n"
+                "\nSobol indices of the stage-1 LSC (pick-freeze; Janon first order, Jansen total; ± bootstrap standard error and [95 % percentile interval] over {} resamples):\n",
+                epicyclic::study::monte_carlo::BOOTSTRAP_REPLICATES
             );
-            let _ = writeln!(m, "| group | S_T | S_1 |\n|---|---|---|");
+            let _ = writeln!(m, "| group | S_T ± se [95 % CI] | S_1 ± se [95 % CI] |\n|---|---|---|");
             let mut v: Vec<&SobolIndex> = idx.iter().collect();
             v.sort_by(|a, b| b.total.total_cmp(&a.total));
             for i in v {
-                let _ = writeln!(m, "| {} | {:.4} | {:.4} |", i.group, i.total, i.first_order);
+                let _ = writeln!(
+                    m,
+                    "| {} | {:.4} ± {:.4} [{:.4}, {:.4}] | {:.4} ± {:.4} [{:.4}, {:.4}] |",
+                    i.group,
+                    i.total,
+                    i.total_se,
+                    i.total_ci[0],
+                    i.total_ci[1],
+                    i.first_order,
+                    i.first_order_se,
+                    i.first_order_ci[0],
+                    i.first_order_ci[1]
+                );
             }
+            let [s1, st] = sobol_sums(idx);
+            let _ = writeln!(
+                m,
+                "\nΣ S_1 = {s1:.3}, Σ S_T = {st:.3}: the gap is the degree of interaction (Σ S_T = Σ S_1 = 1 for an additive output)."
+            );
         }
         let _ = writeln!(
             m,

@@ -111,6 +111,11 @@ impl Manifest {
     }
 }
 
+/// Path of chunk `c` in the output directory `dir` (`chunks/chunk-000123.parquet`).
+pub fn chunk_file(dir: &Path, c: usize, records: RecordFormat) -> PathBuf {
+    dir.join("chunks").join(format!("chunk-{c:06}.{}", records.extension()))
+}
+
 /// An open output directory.
 pub struct Store {
     dir: PathBuf,
@@ -157,7 +162,7 @@ impl Store {
 
     /// Path of chunk `c`.
     pub fn chunk_path(&self, c: usize) -> PathBuf {
-        self.dir.join("chunks").join(format!("chunk-{c:06}.{}", self.manifest.records.extension()))
+        chunk_file(&self.dir, c, self.manifest.records)
     }
 
     /// Reads chunk `c` if it exists complete with `rows` rows.

@@ -94,8 +94,13 @@ fn tension_in_a_linear_mesh_is_warned_about_on_stderr_and_in_json() {
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
     let warnings = v["warnings"].as_array().expect("warnings");
     assert!(warnings.iter().any(|w| w.as_str().is_some_and(|w| w.contains("tension"))), "{warnings:?}");
-    // the paper's model keeps every mesh in compression: no warning
+    // the paper's model keeps every mesh in compression: no tension warning (its Table 2
+    // stiffness is warned about, MONTECARLO.md §3.3); the realistic preset has no warning at all
     let o = epicyclic(&["run", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
+    let warnings = v["warnings"].as_array().expect("warnings");
+    assert!(warnings.iter().all(|w| w.as_str().is_some_and(|w| !w.contains("tension"))), "{warnings:?}");
+    let o = epicyclic(&["run", "--preset", "realistic", "--format", "json"]);
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("json");
     assert_eq!(v["warnings"].as_array().map(Vec::len), Some(0), "{}", stdout(&o));
 }

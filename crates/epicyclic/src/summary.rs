@@ -9,7 +9,7 @@ use crate::modal::ModalAnalysis;
 use crate::model::GearTrain;
 use crate::solve::Method;
 use crate::solve::RunOutcome;
-use crate::validity::{resonance_warnings, tension_warnings, time_step_warning};
+use crate::validity::{resonance_warnings, stiffness_warnings, tension_warnings, time_step_warning};
 use crate::{method_label, PeriodicRun, SimulationRun, TimeVaryingRun};
 use serde::Serialize;
 
@@ -82,6 +82,12 @@ impl<'a> RunSummary<'a> {
         self.warnings.extend(tension_warnings(system, sharing));
     }
 
+    /// Adds a warning per stage whose mesh stiffness exceeds twice its ISO 6336 c_γα·b estimate
+    /// (`validity::stiffness_warnings`).
+    pub fn check_stiffness(&mut self, train: &GearTrain) {
+        self.warnings.extend(stiffness_warnings(train));
+    }
+
     /// Adds the validity warnings on the dynamics of `system`: excitations near a natural
     /// frequency (`validity::resonance_warnings`) and, for a fixed time step `dt_s`, a step that
     /// does not resolve the fastest motion to follow (`validity::time_step_warning`). Nothing is
@@ -124,6 +130,7 @@ impl<'a> RunSummary<'a> {
     ) -> Self {
         let mut summary = Self::new(model, method, train, Ok(sharing), sharing.window_s, samples);
         summary.check_validity(system, sharing);
+        summary.check_stiffness(train);
         summary.check_dynamics(train, system, None);
         summary
     }
@@ -147,6 +154,7 @@ impl<'a> RunSummary<'a> {
         if let Ok(sharing) = &run.sharing {
             summary.check_validity(&run.system, sharing);
         }
+        summary.check_stiffness(&run.train);
         let dt = match run.config.method {
             Method::Hht { dt_s, .. } => Some(dt_s),
             Method::DormandPrince { fixed_step_s, .. } => fixed_step_s,

@@ -3,9 +3,44 @@
 
 use crate::analysis::LoadSharing;
 use crate::assembly::System;
+use crate::gear::Flank;
 use crate::modal::{train_excitations, ExcitationKind, ModalAnalysis};
 use crate::model::{human_number, GearTrain};
 use std::f64::consts::TAU;
+
+/// A stage whose mesh stiffness exceeds its ISO 6336 c_γα·b estimate by more than this factor is
+/// warned about (MONTECARLO.md §3.3, issue 12): LSC − 1 scales nearly with the series stiffness
+/// of each star's path, so a stiffness far above what the face width can carry overstates the
+/// load-sharing spread (the paper's Table 2 values correspond to about 1 m of face width).
+pub const STIFFNESS_RATIO_LIMIT: f64 = 2.0;
+
+/// A warning for every stage whose mean mesh stiffness k̄ [N/m] exceeds [`STIFFNESS_RATIO_LIMIT`]
+/// times the ISO 6336-1 Method B estimate c_γα·b of its drive flank (the model's own geometry,
+/// material and line load, as `epicyclic stiffness` computes it), naming the stage, both
+/// stiffnesses, the ratio, the face width the value corresponds to, and what to use instead.
+pub fn stiffness_warnings(train: &GearTrain) -> Vec<String> {
+    let mut out = Vec::new();
+    for (k, stage) in train.stages.iter().enumerate() {
+        let iso = stage.iso(Flank::Drive);
+        let (given, estimate) = (stage.stiffness_n_per_m, iso.k_n_per_m);
+        if !(estimate > 0.0 && given > STIFFNESS_RATIO_LIMIT * estimate) {
+            continue;
+        }
+        let b_mm = stage.mesh.face_width_m * 1e3;
+        let equivalent_mm = given / (iso.c_gamma_alpha_n_per_mm_um * 1e6);
+        out.push(format!(
+            "stage{n}.mesh_stiffness_n_per_m = {} N/m is {}× the ISO 6336 estimate c_γα·b = {} N/m for its {} mm face width (c_γα = {} N/(mm·µm); the value corresponds to about {} mm of face width): the load-sharing spread is overstated; use the ISO stiffness (`--preset realistic`, or stage{n}.stiffness_mean = \"Iso6336\" in the model), see `epicyclic stiffness`",
+            scientific(given),
+            human_number(round3(given / estimate)),
+            scientific(estimate),
+            human_number(round3(b_mm)),
+            human_number(round3(iso.c_gamma_alpha_n_per_mm_um)),
+            human_number(round3(equivalent_mm)),
+            n = k + 1,
+        ));
+    }
+    out
+}
 
 /// A warning for every star of a stage with a linear mesh law whose mesh force falls to zero or
 /// below (minimum LSC ≤ 0): the linear law then carries tension, which real teeth cannot, so the
@@ -162,6 +197,18 @@ pub fn time_step_warning(
             human_number(round3(TAU / (fastest.1 * STEPS_PER_PERIOD)))
         )
     })
+}
+
+/// `v` to three significant digits in scientific notation, as stiffnesses are written
+/// (`2e10`, `1.86e9`).
+fn scientific(v: f64) -> String {
+    let text = format!("{v:.2e}");
+    match text.split_once('e') {
+        Some((mantissa, exponent)) if mantissa.contains('.') => {
+            format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => text,
+    }
 }
 
 /// `v` to three significant digits (for frequencies and ratios in warnings).

@@ -27,6 +27,7 @@
 //! assert!((records.value(0, col) - records.value(3, col)).abs() < 1e-9);
 //! ```
 
+mod aggregate;
 mod allocate;
 mod extrema;
 mod influence;
@@ -40,15 +41,19 @@ mod summary;
 mod trig;
 mod validate;
 
-pub use allocate::{allocate, Allocation, AllocationRequest, Trial};
+pub use aggregate::{summarise, summarise_in_passes, FINE_BINS};
+pub use allocate::{
+    allocate, cvar_sorted, design_cost, monotonicity, Allocation, AllocationRequest, Criterion,
+    MonotonicityCheck, MonotonicityViolation, NonGearShares, Trial,
+};
 pub use influence::{check_linear, Column, InfluenceError, InfluenceMap, StageMap};
 pub use rng::{philox4x32_10, stream, uniforms, UniformPair, RNG_LAYOUT};
 pub use sample::{draw_inputs, ColumnType, RecordLayout, SampleEvaluator, CANDIDATE_LIMIT};
-pub use sensitivity::{linear_shares, sobol, GroupShare, SobolIndex, SobolOutput};
+pub use sensitivity::{linear_shares, sobol, GroupShare, SobolIndex, SobolOutput, BOOTSTRAP_REPLICATES};
 pub use sources::{Distribution, GearKind, Source, SourceBody, SourceType};
 pub use spec::*;
 pub use summary::{
-    binom_cdf, clopper_pearson, k_gamma_tables, order_statistic_interval, quantile_sorted, summarise,
+    binom_cdf, clopper_pearson, k_gamma_tables, order_statistic_interval, quantile_sorted, quantile_with,
     wilks_rank, worst_case, Exceedance, Histogram, KGammaEquivalent, KGammaTable, QuantileSummary,
     StageSummary, Summary, WorstCase, HISTOGRAM_BINS, INTERVAL_LEVEL,
 };

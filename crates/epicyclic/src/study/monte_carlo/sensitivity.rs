@@ -3,6 +3,8 @@
 
 use super::sample::{draw_inputs, SampleEvaluator};
 use super::sources::{Distribution, GearKind, SourceType};
+use super::summary::quantile_sorted;
+use super::uniforms;
 use super::{stream, MonteCarlo};
 use rayon::prelude::*;
 
@@ -71,7 +73,7 @@ pub fn linear_shares(mc: &MonteCarlo, mesh: usize) -> Vec<GroupShare> {
     out
 }
 
-/// Sobol indices of one group.
+/// Sobol indices of one group, with their bootstrap uncertainty.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SobolIndex {
     /// Group label.
@@ -80,7 +82,19 @@ pub struct SobolIndex {
     pub first_order: f64,
     /// Total, Jansen (1999).
     pub total: f64,
+    /// Bootstrap standard error of `first_order` ([`BOOTSTRAP_REPLICATES`] resamples).
+    pub first_order_se: f64,
+    /// Bootstrap standard error of `total`.
+    pub total_se: f64,
+    /// 95 % bootstrap percentile interval of `first_order`.
+    pub first_order_ci: [f64; 2],
+    /// 95 % bootstrap percentile interval of `total`.
+    pub total_ci: [f64; 2],
 }
+
+/// Bootstrap resamples behind the standard errors of the Sobol indices: 200 gives a standard
+/// error to about ±5 % (its own relative error is 1/√(2·199)).
+pub const BOOTSTRAP_REPLICATES: u32 = 200;
 
 /// What a Sobol study looks at.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,7 +138,9 @@ fn output(
 
 /// Pick-freeze Sobol indices of `out` over the (gear kind, type) groups with `samples` base
 /// samples: A = stream 0, B = stream 1, AB_g takes group g from stream 1 (§3.4). Cost
-/// samples × (groups + 2) evaluations, parallel over samples, deterministic.
+/// samples × (groups + 2) evaluations, parallel over samples, deterministic. Each index carries
+/// a bootstrap standard error and 95 % percentile interval over [`BOOTSTRAP_REPLICATES`]
+/// resamples of the rows (stream 3), which accounts for the shared base samples.
 pub fn sobol(mc: &MonteCarlo, samples: u64, out: SobolOutput) -> Vec<SobolIndex> {
     let groups = groups(mc);
     let d = groups.len();
@@ -166,6 +182,7 @@ pub fn sobol(mc: &MonteCarlo, samples: u64, out: SobolOutput) -> Vec<SobolIndex>
     let mean = |f: &dyn Fn(&Vec<f64>) -> f64| ys.iter().map(f).sum::<f64>() / n;
     let ma = mean(&|y| y[0]);
     let var = mean(&|y| (y[0] - ma).powi(2));
+    let boot = bootstrap(&ys, d, seed);
     groups
         .iter()
         .enumerate()
@@ -175,7 +192,66 @@ pub fn sobol(mc: &MonteCarlo, samples: u64, out: SobolOutput) -> Vec<SobolIndex>
             let num = mean(&|y| y[1] * y[i]) - m * m;
             let den = mean(&|y| 0.5 * (y[1] * y[1] + y[i] * y[i])) - m * m;
             let total = mean(&|y| (y[0] - y[i]).powi(2)) / (2.0 * var);
-            SobolIndex { group: group_label(kind, ty), first_order: num / den, total }
+            let (first_order_se, first_order_ci) = spread(boot.iter().map(|r| r[g].0).collect());
+            let (total_se, total_ci) = spread(boot.iter().map(|r| r[g].1).collect());
+            SobolIndex {
+                group: group_label(kind, ty),
+                first_order: num / den,
+                total,
+                first_order_se,
+                total_se,
+                first_order_ci,
+                total_ci,
+            }
+        })
+        .collect()
+}
+
+/// Standard deviation and 95 % percentile interval (type 7) of bootstrap replicates.
+fn spread(mut v: Vec<f64>) -> (f64, [f64; 2]) {
+    let b = v.len() as f64;
+    let m = v.iter().sum::<f64>() / b;
+    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (b - 1.0).max(1.0)).sqrt();
+    v.sort_by(f64::total_cmp);
+    (sd, [quantile_sorted(&v, 0.025), quantile_sorted(&v, 0.975)])
+}
+
+/// (first order, total) of every group in each of [`BOOTSTRAP_REPLICATES`] resamples of the
+/// sample rows. Row i of replicate b is row ⌊u n⌋ with u the first uniform at Philox address
+/// (seed, i, b, stream 3), so the resamples are fixed by the seed and independent of threads.
+fn bootstrap(ys: &[Vec<f64>], d: usize, seed: u64) -> Vec<Vec<(f64, f64)>> {
+    let n = ys.len();
+    (0..BOOTSTRAP_REPLICATES)
+        .into_par_iter()
+        .map(|b| {
+            // sums of y_A, y_A², y_B, y_B² and per group y_AB, y_AB², y_B y_AB, (y_A − y_AB)²
+            let mut base = [0.0_f64; 4];
+            let mut per = vec![[0.0_f64; 4]; d];
+            for i in 0..n {
+                let j = ((uniforms(seed, i as u64, b, stream::BOOTSTRAP).u1 * n as f64) as usize).min(n - 1);
+                let y = &ys[j];
+                base[0] += y[0];
+                base[1] += y[0] * y[0];
+                base[2] += y[1];
+                base[3] += y[1] * y[1];
+                for (g, acc) in per.iter_mut().enumerate() {
+                    let yi = y[g + 2];
+                    acc[0] += yi;
+                    acc[1] += yi * yi;
+                    acc[2] += y[1] * yi;
+                    acc[3] += (y[0] - yi).powi(2);
+                }
+            }
+            let nf = n as f64;
+            let var = base[1] / nf - (base[0] / nf).powi(2);
+            per.iter()
+                .map(|acc| {
+                    let m = 0.5 * (base[2] + acc[0]) / nf;
+                    let num = acc[2] / nf - m * m;
+                    let den = 0.5 * (base[3] + acc[1]) / nf - m * m;
+                    (num / den, acc[3] / nf / (2.0 * var))
+                })
+                .collect()
         })
         .collect()
 }

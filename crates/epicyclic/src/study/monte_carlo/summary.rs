@@ -4,10 +4,11 @@
 //! upper tolerance bound, a fixed-edge histogram on [1, Ω_wc], the worst-case stack-up, per-star
 //! maxima and the K_γ tables (§3.3).
 //!
-//! Every sum runs in sample order with Neumaier compensation, so a summary is bitwise the same
+//! The records are aggregated in `aggregate.rs` (in memory or in two passes over the chunks):
+//! every sum runs in sample order with Neumaier compensation, so a summary is bitwise the same
 //! whatever the thread count.
 
-use super::{MonteCarlo, Records};
+use super::MonteCarlo;
 
 /// Two-sided level of the quantile and exceedance intervals.
 pub const INTERVAL_LEVEL: f64 = 0.95;
@@ -171,12 +172,17 @@ fn neumaier(values: impl Iterator<Item = f64>) -> f64 {
 
 /// Hyndman–Fan type 7 on sorted values.
 pub fn quantile_sorted(x: &[f64], p: f64) -> f64 {
-    let h = (x.len() - 1) as f64 * p;
-    let i = h.floor() as usize;
-    if i + 1 >= x.len() {
-        return x[x.len() - 1];
+    quantile_with(x.len() as u64, p, &|r| x[r as usize])
+}
+
+/// Hyndman–Fan type 7 of `n` values whose 0-based order statistic `r` is `x(r)`.
+pub fn quantile_with(n: u64, p: f64, x: &dyn Fn(u64) -> f64) -> f64 {
+    let h = (n - 1) as f64 * p;
+    let i = h.floor() as u64;
+    if i + 1 >= n {
+        return x(n - 1);
     }
-    x[i] + (h - i as f64) * (x[i + 1] - x[i])
+    x(i) + (h - i as f64) * (x(i + 1) - x(i))
 }
 
 /// ln of the binomial pmf.
@@ -347,143 +353,6 @@ pub fn k_gamma_tables(n: usize) -> Vec<(&'static str, &'static str, f64)> {
         ),
         ("FVA acc. to ABS", "firm (as carried)", abs),
     ]
-}
-
-fn stage_summary(mc: &MonteCarlo, records: &Records, k: usize) -> StageSummary {
-    let s = &mc.model.settings;
-    let col = mc.layout.lsc_column(k);
-    let n = records.rows() as u64;
-    let values = records.column(col);
-    let nf = n as f64;
-    let mean = neumaier(values.iter().copied()) / nf;
-    let var = if n > 1 { neumaier(values.iter().map(|v| (v - mean).powi(2))) / (nf - 1.0) } else { 0.0 };
-    let std = var.sqrt();
-    let mut sorted = values.clone();
-    sorted.sort_by(f64::total_cmp);
-    let q = |p: f64| quantile_sorted(&sorted, p);
-    let interval = |p: f64| {
-        let (r1, r2) = order_statistic_interval(n, p, INTERVAL_LEVEL);
-        (sorted[(r1 - 1) as usize], sorted[(r2 - 1).min(n - 1) as usize])
-    };
-    let quantiles = s
-        .quantiles
-        .iter()
-        .map(|&p| {
-            let (lo, hi) = interval(p);
-            QuantileSummary { p, value: q(p), ci_low: lo, ci_high: hi }
-        })
-        .collect();
-    let count = values.iter().filter(|&&v| v > s.threshold).count() as u64;
-    let (lo, hi) = clopper_pearson(count, n, INTERVAL_LEVEL);
-    let k_gamma_eq = [0.95, 0.99]
-        .iter()
-        .map(|&p| {
-            let rank = wilks_rank(n, p, s.confidence);
-            KGammaEquivalent {
-                p,
-                value: q(p),
-                upper_bound: sorted[(rank - 1).min(n - 1) as usize],
-                rank,
-                confidence: s.confidence,
-            }
-        })
-        .collect();
-    let mins = records.column(col + 1);
-    let mut smin = mins.clone();
-    smin.sort_by(f64::total_cmp);
-    let stars = mc.layout.stars[k];
-    let star_means = (0..stars)
-        .map(|i| neumaier(records.column(mc.layout.star_max_column(k, i)).into_iter()) / nf)
-        .collect();
-    let argmax = records.column(col + 2);
-    let star_shares =
-        (1..=stars).map(|i| argmax.iter().filter(|&&a| a == i as f64).count() as f64 / nf).collect();
-    let worst = worst_case(mc, k);
-    StageSummary {
-        stage: k + 1,
-        name: mc.map.stages[k].name.clone(),
-        samples: n,
-        mean,
-        sem: std / nf.sqrt(),
-        std,
-        std_se: std / (2.0 * (nf - 1.0).max(1.0)).sqrt(),
-        min: sorted[0],
-        max: sorted[sorted.len() - 1],
-        p50: q(0.5),
-        p90: q(0.9),
-        p95: q(0.95),
-        p99: q(0.99),
-        quantiles,
-        exceedance: Exceedance {
-            threshold: s.threshold,
-            count,
-            probability: count as f64 / nf,
-            ci_low: lo,
-            ci_high: hi,
-        },
-        k_gamma_eq,
-        lsc_min: [neumaier(mins.iter().copied()) / nf, quantile_sorted(&smin, 0.5), smin[0]],
-        star_means,
-        star_shares,
-        worst_case: worst,
-        histogram: histogram(&values, 1.0, worst.ratio_form),
-    }
-}
-
-fn histogram(values: &[f64], low: f64, high: f64) -> Histogram {
-    let mut h = Histogram { low, high, counts: vec![0; HISTOGRAM_BINS], overflow: 0, underflow: 0 };
-    let width = (high - low) / HISTOGRAM_BINS as f64;
-    for &v in values {
-        if v < low {
-            h.underflow += 1;
-        } else if v > high {
-            h.overflow += 1;
-        } else {
-            let b = (((v - low) / width) as usize).min(HISTOGRAM_BINS - 1);
-            h.counts[b] += 1;
-        }
-    }
-    h
-}
-
-/// Summarises `records` (all samples of a study, in sample order).
-pub fn summarise(mc: &MonteCarlo, records: &Records) -> Summary {
-    let stages: Vec<StageSummary> = (0..mc.map.stages.len()).map(|k| stage_summary(mc, records, k)).collect();
-    let n = records.rows() as u64;
-    let nstars = mc.layout.stars.first().copied().unwrap_or(0);
-    let k_gamma_tables = k_gamma_tables(nstars)
-        .into_iter()
-        .map(|(source, status, kg)| {
-            let col = |k: usize| mc.layout.lsc_column(k);
-            let exceedance: Vec<f64> = (0..stages.len())
-                .map(|k| records.column(col(k)).iter().filter(|&&v| v > kg).count() as f64 / n as f64)
-                .collect();
-            let verdict = stages
-                .iter()
-                .map(|st| {
-                    let b = st.k_gamma_eq[0].upper_bound;
-                    if b <= kg {
-                        format!(
-                            "K_gamma,eq(0.95) upper bound {b:.4} <= {kg}: the table covers 95 % of builds"
-                        )
-                    } else {
-                        format!("K_gamma,eq(0.95) upper bound {b:.4} > {kg}: the table is not conservative")
-                    }
-                })
-                .collect();
-            KGammaTable { source, status, k_gamma: kg, exceedance, verdict }
-        })
-        .collect();
-    let flag = |name: &str| {
-        mc.layout.column(name).map_or(0, |c| records.column(c).iter().filter(|&&v| v != 0.0).count())
-    };
-    Summary {
-        samples: n,
-        stages,
-        k_gamma_tables,
-        contact_loss_fraction: flag("contact_loss") as f64 / n as f64,
-        band_fallbacks: flag("band_fallback") as u64,
-    }
 }
 
 #[cfg(test)]
