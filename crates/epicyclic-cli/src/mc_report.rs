@@ -58,6 +58,7 @@ struct Json<'a> {
         epicyclic::study::monte_carlo::GearKind,
         epicyclic::study::monte_carlo::iso::FlankTolerances,
     )],
+    #[serde(skip_serializing_if = "Option::is_none")]
     sobol_stage1_sums: Option<[f64; 2]>,
     warnings: &'a [String],
 }

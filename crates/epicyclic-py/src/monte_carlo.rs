@@ -240,6 +240,7 @@ fn summary_json(train: &epicyclic::model::GearTrain, mc: &MonteCarlo, records: &
         "sources": sources,
         "absorbed_sources": mc.map.absorbed.iter().map(|(l, _)| l.clone()).collect::<Vec<_>>(),
         "gear_tolerances": mc.model.gear_tables,
+        "warnings": epicyclic::validity::stiffness_warnings(train),
     });
     serde_json::to_string(&value).map_err(|e| model_error(format!("summary as JSON: {e}"), None))
 }
