@@ -72,6 +72,8 @@ struct Overrides {
 struct TrainFacts {
     stars: usize,
     mesh_stiffness_n_per_m: Vec<f64>,
+    /// The validity warnings `epicyclic mc` prints (mesh stiffness against ISO 6336).
+    warnings: Vec<String>,
 }
 
 impl TrainFacts {
@@ -80,6 +82,7 @@ impl TrainFacts {
             ValidModel::Star(t) => Self {
                 stars: t.star_count(),
                 mesh_stiffness_n_per_m: t.stages.iter().map(|st| st.stiffness_n_per_m).collect(),
+                warnings: epicyclic::validity::stiffness_warnings(t),
             },
             ValidModel::Topology(t) => Self {
                 stars: t.planet_sets.first().map_or(0, |s| s.angles_rad.len()),
@@ -90,6 +93,7 @@ impl TrainFacts {
                         set.steps.iter().flat_map(|st| st.meshes.iter().map(|m| m.stiffness_n_per_m))
                     })
                     .collect(),
+                warnings: Vec::new(),
             },
         }
     }
@@ -266,6 +270,7 @@ fn summary_json(train: &TrainFacts, mc: &MonteCarlo, records: &Records) -> PyRes
         "sources": sources,
         "absorbed_sources": mc.map.absorbed.iter().map(|(l, _)| l.clone()).collect::<Vec<_>>(),
         "gear_tolerances": mc.model.gear_tables,
+        "warnings": train.warnings,
     });
     serde_json::to_string(&value).map_err(|e| model_error(format!("summary as JSON: {e}"), None))
 }
