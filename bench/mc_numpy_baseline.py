@@ -187,6 +187,8 @@ def main():
     ap.add_argument("--samples", type=int, default=200_000)
     ap.add_argument("--chunk", type=int, default=8192)
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--library-us", type=float, default=None,
+                    help="the library path's us/sample (examples/mc_throughput), for the ratio")
     args = ap.parse_args()
     work = tempfile.mkdtemp(prefix="mc-bench-")
     mapfile = os.path.join(work, "map.json")
@@ -212,9 +214,12 @@ def main():
     diff = np.abs(lsc - rust_lsc).max()
     print(f"samples {args.samples}, one core each, tolerances {args.tolerances}")
     print(f"stage-1 LSC: numpy mean {lsc.mean():.6f}, rust mean {rust['stages'][0]['mean']:.6f}, max |numpy - rust| per sample {diff:.2e}")
-    print(f"rust  `epicyclic mc --threads 1` (whole command, incl. CSV records and summary): {rust_wall:.3f} s = {1e6 * rust_wall / args.samples:.2f} us/sample")
-    print(f"numpy pipeline (draws + GEMM + grid + band + Newton, chunks of {args.chunk}): {numpy_wall:.3f} s = {1e6 * numpy_wall / args.samples:.2f} us/sample")
-    print(f"ratio numpy / rust: {numpy_wall / rust_wall:.1f}x")
+    numpy_us = 1e6 * numpy_wall / args.samples
+    print(f"(2) rust `epicyclic mc --threads 1` (whole command, incl. CSV records and summary): {rust_wall:.3f} s = {1e6 * rust_wall / args.samples:.2f} us/sample")
+    print(f"(3) numpy pipeline (draws + GEMM + grid + band + Newton, chunks of {args.chunk}): {numpy_wall:.3f} s = {numpy_us:.2f} us/sample")
+    if args.library_us:
+        print(f"ratio numpy / (1) library path: {numpy_us / args.library_us:.1f}x")
+    print(f"ratio numpy / (2) whole command: {numpy_wall / rust_wall:.1f}x")
     if diff > 1e-9:
         sys.exit("numpy and rust disagree: not the same pipeline")
 

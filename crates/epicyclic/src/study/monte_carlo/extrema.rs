@@ -14,7 +14,9 @@
 //! e^{i n θ_g}, F(θ_g + δ) = A₀ + Σ_n Re(C'_n e^{i n δ}) with C'_n = C_n e^{i n θ_g}, and e^{iδ}
 //! for |δ| ≤ h comes from a short series, so no trigonometric call is made per iteration.
 
-use super::trig::{series_skip, sin_cos_series};
+#[cfg(doc)]
+use super::trig::sin_cos_series;
+use super::trig::{series_skip, COSINE, SINE};
 
 /// A trigonometric polynomial view: coefficients [A₀, Re C₁, Im C₁, …] with harmonics `n`.
 #[derive(Clone, Copy)]
@@ -83,37 +85,95 @@ pub fn parabola_vertex(a: f64, b: f64, c: f64, h: f64) -> f64 {
 /// |R''| · 1e-16 / 2, far below round-off of R itself.
 const STEP_TOLERANCE_RAD: f64 = 1e-8;
 
-/// One harmonic of the local expansion.
+/// Refinements run side by side in lanes of this many (the arithmetic of every lane is the
+/// scalar sequence of operations, so a lane's result does not depend on its neighbours; the
+/// lanes let the processor overlap the long dependency chains of independent refinements and
+/// the compiler use vector instructions).
+pub const LANES: usize = 4;
+
+type V = [f64; LANES];
+
+/// Complex numbers, one per lane.
 #[derive(Clone, Copy)]
-struct Term {
-    /// Harmonic number n.
-    n: f64,
-    /// n as bits: e^{inδ} is the product of the squares z^(2^b) of its set bits.
-    bits: u32,
-    /// C'_n of F (re, im).
-    f: (f64, f64),
-    /// C'_n of S (re, im).
-    s: (f64, f64),
+struct Cv {
+    re: V,
+    im: V,
 }
 
-/// Reusable state of the local refinements of one map (harmonics, grid tables, scratch).
+const ZERO: Cv = Cv { re: [0.0; LANES], im: [0.0; LANES] };
+
+impl Cv {
+    /// Lane-wise product, each lane (a.re b.re − a.im b.im, a.re b.im + a.im b.re).
+    #[inline(always)]
+    fn mul(&self, b: &Cv) -> Cv {
+        let mut out = ZERO;
+        for j in 0..LANES {
+            out.re[j] = self.re[j] * b.re[j] - self.im[j] * b.im[j];
+            out.im[j] = self.re[j] * b.im[j] + self.im[j] * b.re[j];
+        }
+        out
+    }
+}
+
+/// One refinement: the local expansion of R = N F/S about grid point `l`, Newton from `delta0`.
+#[derive(Clone, Copy)]
+pub struct Job<'a> {
+    /// Coefficients of F.
+    pub fc: &'a [f64],
+    /// Coefficients of S.
+    pub sc: &'a [f64],
+    /// Grid point θ_g = l h of the expansion.
+    pub l: usize,
+    /// N.
+    pub stars: f64,
+    /// +1 for the maximum, −1 for the minimum (R is scaled by it).
+    pub sign: f64,
+    /// Start offset δ₀ from θ_g [rad].
+    pub delta0: f64,
+}
+
+/// Iteration state of one lane of [`Refiner::refine_all`].
+#[derive(Clone, Copy, PartialEq)]
+enum State {
+    /// Newton / bisection iterations go on (the count so far).
+    Active(u32),
+    /// One last evaluation at the current δ, then done.
+    Final,
+    /// No job.
+    Idle,
+}
+
+/// Reusable state of the local refinements of one map (harmonics, grid tables, lane scratch).
 pub struct Refiner {
-    terms: Vec<Term>,
-    /// Number of repeated squares of e^{iδ} the largest harmonic needs.
-    squares: usize,
+    /// Harmonic numbers n.
+    n: Vec<f64>,
+    /// n as bits: e^{inδ} is the product of the squares z^(2^b) of its set bits.
+    bits: Vec<u32>,
     /// (cos n θ_l, sin n θ_l) per grid point and harmonic, point-major.
     table: Vec<(f64, f64)>,
-    /// A₀ of F and of S.
-    f0: f64,
-    s0: f64,
     /// Highest series terms of the sine and cosine that |δ| ≤ h does not need.
     skip: (usize, usize),
-    /// z^(2^b) for b = 0..squares.
-    pow2: [(f64, f64); 32],
+    /// Per lane: A₀ of F and S, C'_n of F and S per harmonic.
+    f0: V,
+    s0: V,
+    f: Vec<Cv>,
+    s: Vec<Cv>,
+    /// z^(2^b) for b = 0..squares, squares being the bit length of the largest harmonic.
+    pow2: Vec<Cv>,
 }
 
 fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+
+/// Per-lane bookkeeping of [`Refiner::refine_all`].
+#[derive(Clone, Copy)]
+struct Lane {
+    state: State,
+    job: usize,
+    lo: f64,
+    hi: f64,
+    best: (f64, f64),
 }
 
 impl Refiner {
@@ -128,119 +188,191 @@ impl Refiner {
             }
         }
         let top = harmonics.iter().copied().max().unwrap_or(0);
+        let squares = (u32::BITS - top.leading_zeros()) as usize;
         Self {
-            terms: harmonics
-                .iter()
-                .map(|&n| Term { n: f64::from(n), bits: n, f: (0.0, 0.0), s: (0.0, 0.0) })
-                .collect(),
-            squares: (u32::BITS - top.leading_zeros()) as usize,
+            n: harmonics.iter().map(|&n| f64::from(n)).collect(),
+            bits: harmonics.to_vec(),
             table,
-            f0: 0.0,
-            s0: 0.0,
             skip: series_skip(std::f64::consts::TAU / nt as f64),
-            pow2: [(0.0, 0.0); 32],
+            f0: [0.0; LANES],
+            s0: [0.0; LANES],
+            f: vec![ZERO; harmonics.len()],
+            s: vec![ZERO; harmonics.len()],
+            pow2: vec![ZERO; squares],
         }
     }
 
     /// (cos n θ_l, sin n θ_l) of harmonic slot `h` at grid point `l`.
     pub fn table(&self, h: usize, l: usize) -> (f64, f64) {
-        self.table[l * self.terms.len() + h]
+        self.table[l * self.n.len() + h]
     }
 
-    /// Expands F (coefficients `fc`) and S (`sc`) about grid point `l`.
-    pub fn expand(&mut self, fc: &[f64], sc: &[f64], l: usize) {
-        self.f0 = fc[0];
-        self.s0 = sc[0];
-        let k = self.terms.len();
-        let table = &self.table[l * k..(l + 1) * k];
-        let pairs = fc[1..].chunks_exact(2).zip(sc[1..].chunks_exact(2));
-        for ((t, &e), (f, s)) in self.terms.iter_mut().zip(table).zip(pairs) {
-            t.f = mul((f[0], f[1]), e);
-            t.s = mul((s[0], s[1]), e);
+    /// Expands F and S of `job` about its grid point into lane `k`.
+    fn expand(&mut self, k: usize, job: &Job) {
+        self.f0[k] = job.fc[0];
+        self.s0[k] = job.sc[0];
+        let nh = self.n.len();
+        for h in 0..nh {
+            let e = self.table[job.l * nh + h];
+            (self.f[h].re[k], self.f[h].im[k]) = mul((job.fc[1 + 2 * h], job.fc[2 + 2 * h]), e);
+            (self.s[h].re[k], self.s[h].im[k]) = mul((job.sc[1 + 2 * h], job.sc[2 + 2 * h]), e);
         }
     }
 
-    /// (R, R', R'') at θ_g + δ of the current expansion, scaled by `sign`: e^{inδ} from e^{iδ}
-    /// by repeated squaring, then u = F/S, u' = (F' − u S')/S, u'' = (F'' − 2u'S' − u S'')/S
-    /// (the derivatives of F = u S) and R = N u.
-    fn ratio(&mut self, stars: f64, delta: f64, sign: f64) -> (f64, f64, f64) {
-        let (sn, cs) = sin_cos_series(delta, self.skip);
-        let mut z = (cs, sn);
-        for p in self.pow2.iter_mut().take(self.squares) {
+    /// (R, R', R'') at θ_g + δ of every lane's expansion, scaled by `k` = sign · N: e^{iδ} by
+    /// the series of [`sin_cos_series`] (the same operations), e^{inδ} by repeated squaring,
+    /// then u = F/S, u' = (F' − u S')/S, u'' = (F'' − 2u'S' − u S'')/S (the derivatives of
+    /// F = u S) and R = N u.
+    fn ratio(&mut self, delta: &V, k: &V) -> (V, V, V) {
+        let mut x = [0.0; LANES];
+        for j in 0..LANES {
+            x[j] = delta[j] * delta[j];
+        }
+        let (mut sn, mut cs) = ([1.0; LANES], [1.0; LANES]);
+        for r in &SINE[self.skip.0..] {
+            for j in 0..LANES {
+                sn[j] = 1.0 - x[j] * r * sn[j];
+            }
+        }
+        for r in &COSINE[self.skip.1..] {
+            for j in 0..LANES {
+                cs[j] = 1.0 - x[j] * r * cs[j];
+            }
+        }
+        let mut z = Cv { re: cs, im: [0.0; LANES] };
+        for j in 0..LANES {
+            z.im[j] = delta[j] * sn[j];
+        }
+        for p in self.pow2.iter_mut() {
             *p = z;
-            z = mul(z, z);
+            z = z.mul(&z);
         }
-        let (mut fv, mut f1, mut f2) = (self.f0, 0.0, 0.0);
-        let (mut sv, mut s1, mut s2) = (self.s0, 0.0, 0.0);
-        for t in &self.terms {
-            let w = if t.bits.is_power_of_two() {
-                self.pow2[t.bits.trailing_zeros() as usize & 31]
+        let (mut fv, mut f1, mut f2) = (self.f0, [0.0; LANES], [0.0; LANES]);
+        let (mut sv, mut s1, mut s2) = (self.s0, [0.0; LANES], [0.0; LANES]);
+        for h in 0..self.n.len() {
+            let (n, bits) = (self.n[h], self.bits[h]);
+            let w = if bits.is_power_of_two() {
+                self.pow2[bits.trailing_zeros() as usize]
             } else {
-                power(&self.pow2, t.bits)
+                power(&self.pow2, bits)
             };
-            let (fr, fi) = mul(t.f, w);
-            let (sr, si) = mul(t.s, w);
-            fv += fr;
-            f1 -= t.n * fi;
-            f2 -= t.n * t.n * fr;
-            sv += sr;
-            s1 -= t.n * si;
-            s2 -= t.n * t.n * sr;
+            let fw = self.f[h].mul(&w);
+            let sw = self.s[h].mul(&w);
+            let nn = n * n;
+            for j in 0..LANES {
+                fv[j] += fw.re[j];
+                f1[j] -= n * fw.im[j];
+                f2[j] -= nn * fw.re[j];
+                sv[j] += sw.re[j];
+                s1[j] -= n * sw.im[j];
+                s2[j] -= nn * sw.re[j];
+            }
         }
-        let inv = 1.0 / sv;
-        let u = fv * inv;
-        let u1 = (f1 - u * s1) * inv;
-        let u2 = (f2 - 2.0 * u1 * s1 - u * s2) * inv;
-        let k = sign * stars;
-        (k * u, k * u1, k * u2)
+        let (mut r, mut r1, mut r2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for j in 0..LANES {
+            let inv = 1.0 / sv[j];
+            let u = fv[j] * inv;
+            let u1 = (f1[j] - u * s1[j]) * inv;
+            let u2 = (f2[j] - 2.0 * u1 * s1[j] - u * s2[j]) * inv;
+            (r[j], r1[j], r2[j]) = (k[j] * u, k[j] * u1, k[j] * u2);
+        }
+        (r, r1, r2)
     }
 
-    /// Refines the current expansion by safeguarded Newton on R' in [−h, h] from δ₀; returns the
-    /// best (sign · R, δ) evaluated. A Newton step whose predicted gain |R' · step|/2 is below
-    /// ε|R|/2 ends the iteration (the value is then converged to round-off); a bisection ends
-    /// when its step is below [`STEP_TOLERANCE_RAD`], with one last evaluation.
-    pub fn refine(&mut self, stars: f64, delta0: f64, h: f64, sign: f64) -> (f64, f64) {
-        let (mut lo, mut hi) = (-h, h);
-        let mut delta = delta0;
-        let mut best = (f64::NEG_INFINITY, delta);
-        for _ in 0..12 {
-            let (r, r1, r2) = self.ratio(stars, delta, sign);
-            if r > best.0 {
-                best = (r, delta);
-            }
-            if r1 > 0.0 {
-                lo = delta;
+    /// Refines the jobs `jobs(j)` for j < `out.len()` by safeguarded Newton on R' in [−h, h]
+    /// from their δ₀, [`LANES`] side by side (a lane takes the next job when its own ends);
+    /// `out[j]` = the best
+    /// (sign · R, δ) evaluated for job j. A Newton step whose predicted gain |R' · step|/2 is
+    /// below ε|R|/2 ends a job (the value is then converged to round-off); a bisection step
+    /// below [`STEP_TOLERANCE_RAD`] and the 12th iteration end it after one last evaluation.
+    pub fn refine_all<'j>(&mut self, jobs: impl Fn(usize) -> Job<'j>, h: f64, out: &mut [(f64, f64)]) {
+        let idle = Lane { state: State::Idle, job: 0, lo: -h, hi: h, best: (f64::NEG_INFINITY, 0.0) };
+        let mut lanes = [idle; LANES];
+        let (mut delta, mut k) = ([0.0; LANES], [1.0; LANES]);
+        let (mut next, count) = (0, out.len());
+        let mut load = |r: &mut Self, j: usize, lane: &mut Lane, delta: &mut f64, k: &mut f64| {
+            if next < count {
+                let job = &jobs(next);
+                r.expand(j, job);
+                *delta = job.delta0;
+                *k = job.sign * job.stars;
+                *lane = Lane {
+                    state: State::Active(0),
+                    job: next,
+                    lo: -h,
+                    hi: h,
+                    best: (f64::NEG_INFINITY, job.delta0),
+                };
+                next += 1;
             } else {
-                hi = delta;
+                lane.state = State::Idle;
             }
-            let newton = delta - r1 / r2;
-            if r2 < 0.0 && newton >= lo && newton <= hi {
-                if (r1 * (newton - delta)).abs() <= f64::EPSILON * r.abs() {
-                    return best;
-                }
-                delta = newton;
-            } else {
-                let next = 0.5 * (lo + hi);
-                let step = next - delta;
-                delta = next;
-                if step.abs() <= STEP_TOLERANCE_RAD {
-                    break;
+        };
+        for j in 0..LANES {
+            load(self, j, &mut lanes[j], &mut delta[j], &mut k[j]);
+        }
+        while lanes.iter().any(|l| l.state != State::Idle) {
+            let (r, r1, r2) = self.ratio(&delta, &k);
+            let mut newton = [0.0; LANES];
+            for j in 0..LANES {
+                newton[j] = delta[j] - r1[j] / r2[j];
+            }
+            for j in 0..LANES {
+                let lane = &mut lanes[j];
+                let done = match lane.state {
+                    State::Idle => continue,
+                    State::Final => {
+                        if r[j] > lane.best.0 {
+                            lane.best = (r[j], delta[j]);
+                        }
+                        true
+                    }
+                    State::Active(count) => step(lane, count, (r[j], r1[j], r2[j]), newton[j], &mut delta[j]),
+                };
+                if done {
+                    out[lane.job] = lane.best;
+                    load(self, j, lane, &mut delta[j], &mut k[j]);
                 }
             }
         }
-        let (r, _, _) = self.ratio(stars, delta, sign);
-        if r > best.0 {
-            best = (r, delta);
-        }
-        best
     }
 }
 
-/// z^n from the squares z^(2^b) of the set bits of n.
-fn power(pow2: &[(f64, f64); 32], mut bits: u32) -> (f64, f64) {
-    let mut acc = (1.0, 0.0);
+/// One iteration of a lane at δ with (R, R', R'') and the Newton point: updates the bracket and
+/// δ; returns whether the job has ended (otherwise the state says whether one last evaluation
+/// follows).
+fn step(lane: &mut Lane, count: u32, (r, r1, r2): (f64, f64, f64), newton: f64, delta: &mut f64) -> bool {
+    if r > lane.best.0 {
+        lane.best = (r, *delta);
+    }
+    if r1 > 0.0 {
+        lane.lo = *delta;
+    } else {
+        lane.hi = *delta;
+    }
+    if r2 < 0.0 && newton >= lane.lo && newton <= lane.hi {
+        if (r1 * (newton - *delta)).abs() <= f64::EPSILON * r.abs() {
+            return true;
+        }
+        *delta = newton;
+    } else {
+        let next = 0.5 * (lane.lo + lane.hi);
+        let step = next - *delta;
+        *delta = next;
+        if step.abs() <= STEP_TOLERANCE_RAD {
+            lane.state = State::Final;
+            return false;
+        }
+    }
+    lane.state = if count + 1 == 12 { State::Final } else { State::Active(count + 1) };
+    false
+}
+
+/// z^n from the squares z^(2^b) of the set bits of n, lane-wise.
+fn power(pow2: &[Cv], mut bits: u32) -> Cv {
+    let mut acc = Cv { re: [1.0; LANES], im: [0.0; LANES] };
     while bits != 0 {
-        acc = mul(acc, pow2[bits.trailing_zeros() as usize & 31]);
+        acc = acc.mul(&pow2[bits.trailing_zeros() as usize]);
         bits &= bits - 1;
     }
     acc

@@ -1,7 +1,7 @@
 //! One sample (§2.3): draw the sources, form the coefficients, evaluate the grid, certify the
 //! extrema of every star's load ratio and write the record (§3.1).
 
-use super::extrema::{curvature_bound, force_min_slack, interval_bound, parabola_vertex, Refiner, Trig};
+use super::extrema::{curvature_bound, force_min_slack, interval_bound, parabola_vertex, Job, Refiner, Trig};
 use super::influence::InfluenceMap;
 use super::rng::uniforms;
 use std::f64::consts::TAU;
@@ -113,27 +113,59 @@ pub struct SampleEvaluator<'a> {
     coef: Vec<f64>,
     /// 𝒜₀, 𝒜₁, 𝒜₂ of every mesh force.
     sums: Vec<[f64; 3]>,
+    /// Coefficients of S of every stage (stage-major) and their sums 𝒜_p.
     sum: Vec<f64>,
+    sum_sums: Vec<[f64; 3]>,
     grid: Vec<f64>,
     /// N / S(θ_l) of the current stage.
     inv: Vec<f64>,
-    /// R_i(θ_l) of one star.
+    /// R_i(θ_l) of every mesh (mesh-major).
     ratio: Vec<f64>,
+    /// Grid extrema of every mesh's ratio.
+    extrema: Vec<GridExtrema>,
+    /// The first refinements of every mesh's maximum and minimum, and their results.
+    specs: Vec<Spec>,
+    refined: Vec<(f64, f64)>,
+    /// Further cells that may beat the first refinements (all meshes; mesh m's from
+    /// `candidates_of[m]`), and their results.
+    candidates: Vec<Spec>,
+    candidates_of: Vec<std::ops::Range<usize>>,
+    candidates_refined: Vec<(f64, f64)>,
+    /// Grid points within the band of each mesh's maximum and minimum.
+    band_counts: Vec<[usize; 2]>,
+    again: Again,
     refiner: Refiner,
     /// Source values of the current sample.
     pub inputs: Vec<(f64, f64)>,
+}
+
+/// Grid maximum and minimum of one star's R_i and the constant of its interval bound.
+#[derive(Clone, Copy, Default)]
+struct GridExtrema {
+    gmax: f64,
+    lmax: usize,
+    gmin: f64,
+    lmin: usize,
+    /// B₂h²/2.
+    c: f64,
+}
+
+/// One cell refinement: the maximum of sign · R of mesh `mesh` (stage `stage`) in the cell of
+/// grid point `l`, started at `start` (offset from θ_l).
+#[derive(Clone, Copy)]
+struct Spec {
+    mesh: usize,
+    stage: usize,
+    l: usize,
+    sign: f64,
+    stars: f64,
+    start: f64,
 }
 
 /// One star's grid cells for the refinement of its extrema.
 struct Cell<'c> {
     /// R_i(θ_l).
     ratio: &'c [f64],
-    /// Coefficients of F_i and of S.
-    fc: &'c [f64],
-    sum: &'c [f64],
-    stars: f64,
-    /// Grid step [rad].
-    h: f64,
     /// B₂h²/2.
     c: f64,
 }
@@ -157,23 +189,155 @@ impl Cell<'_> {
         ))
     }
 
-    /// Refines the cell of l for the maximum of sign · R: (sign · R, θ). The refinement starts
-    /// at the vertex of the parabola through the three grid values; it counts for the cell when
-    /// it ends inside it, otherwise the cell is refined again from its grid point, as the spec's
-    /// band search does.
-    fn refine(&self, refiner: &mut Refiner, l: usize, sign: f64) -> (f64, f64) {
-        let (nt, h) = (self.ratio.len(), self.h);
-        refiner.expand(self.fc, self.sum, l);
+    /// The refinement of the cell of l for the maximum of sign · R, started at the vertex of the
+    /// parabola through the three grid values.
+    fn spec(&self, mesh: usize, stage: usize, stars: f64, l: usize, sign: f64, h: f64) -> Spec {
+        let nt = self.ratio.len();
         let start = parabola_vertex(self.v(l + nt - 1, sign), self.v(l, sign), self.v(l + 1, sign), h);
-        let (mut r, mut d) = refiner.refine(self.stars, start, h, sign);
-        if d.abs() > 0.5 * h && start != 0.0 {
-            let (r0, d0) = refiner.refine(self.stars, 0.0, h, sign);
-            if r0 > r {
-                (r, d) = (r0, d0);
+        Spec { mesh, stage, l, sign, stars, start }
+    }
+}
+
+/// The coefficients the refinements expand: F of every mesh, S of every stage.
+struct Coefficients<'c> {
+    coef: &'c [f64],
+    sum: &'c [f64],
+    nc: usize,
+}
+
+impl Coefficients<'_> {
+    fn job(&self, s: &Spec, delta0: f64) -> Job<'_> {
+        let nc = self.nc;
+        Job {
+            fc: &self.coef[s.mesh * nc..(s.mesh + 1) * nc],
+            sc: &self.sum[s.stage * nc..(s.stage + 1) * nc],
+            l: s.l,
+            stars: s.stars,
+            sign: s.sign,
+            delta0,
+        }
+    }
+}
+
+/// Refines the cells `specs` (side by side, [`Refiner::refine_all`]) into `out` = (sign · R, θ).
+/// A refinement counts for its cell when it ends inside it, otherwise the cell is refined again
+/// from its grid point (as the spec's band search does; these second runs side by side too, the
+/// indices in `again`) and the better of the two counts.
+fn refine_cells(
+    refiner: &mut Refiner,
+    cf: &Coefficients,
+    h: f64,
+    specs: &[Spec],
+    out: &mut [(f64, f64)],
+    again: &mut Again,
+) {
+    refiner.refine_all(|j| cf.job(&specs[j], specs[j].start), h, out);
+    again.cells.clear();
+    for (j, (s, r)) in specs.iter().zip(out.iter()).enumerate() {
+        if r.1.abs() > 0.5 * h && s.start != 0.0 {
+            again.cells.push(j);
+        }
+    }
+    if !again.cells.is_empty() {
+        again.refined.resize(again.cells.len(), (0.0, 0.0));
+        refiner.refine_all(|j| cf.job(&specs[again.cells[j]], 0.0), h, &mut again.refined);
+        for (&j, r0) in again.cells.iter().zip(&again.refined) {
+            if r0.0 > out[j].0 {
+                out[j] = *r0;
             }
         }
-        (r, l as f64 * h + d)
     }
+    for (s, r) in specs.iter().zip(out.iter_mut()) {
+        r.1 += s.l as f64 * h;
+    }
+}
+
+/// Scratch of [`refine_cells`]: the cells refined again from their grid point, and the results.
+#[derive(Default)]
+struct Again {
+    cells: Vec<usize>,
+    refined: Vec<(f64, f64)>,
+}
+
+/// The walk over one star's grid points that may lie in the cell of a value beyond a grid
+/// extremum (within the band h²/8 B₂ plus round-off slack of it).
+struct Walk<'c> {
+    cell: Cell<'c>,
+    /// (sign, sign · grid extremum, its grid point) of the maximum and the minimum.
+    ext: [(f64, f64, usize); 2],
+    band: f64,
+    slack: f64,
+}
+
+impl<'c> Walk<'c> {
+    fn new(ratio: &'c [f64], e: &GridExtrema) -> Self {
+        Self {
+            cell: Cell { ratio, c: e.c },
+            ext: [(1.0, e.gmax, e.lmax), (-1.0, -e.gmin, e.lmin)],
+            band: 0.25 * e.c,
+            // a few ulp of slack for the rounding of the grid values
+            slack: 4.0 * f64::EPSILON * e.gmax.abs().max(e.gmin.abs()),
+        }
+    }
+
+    /// Calls `visit(e, l, sign, sign · R(θ_l))` for every grid point within the band plus slack
+    /// of extremum e (0 the maximum, 1 the minimum), in grid order; returns how many lie within
+    /// the band itself.
+    fn run(&self, mut visit: impl FnMut(usize, usize, f64, f64)) -> [usize; 2] {
+        let (band, slack) = (self.band, self.slack);
+        let (hi, lo) = (self.ext[0].1 - band - slack, -self.ext[1].1 + band + slack);
+        let mut count = [0, 0];
+        let inside = |x: f64| x < hi && x > lo;
+        for (b, block) in self.cell.ratio.chunks_exact(BLOCK).enumerate() {
+            // most blocks lie wholly inside: one test per block without branches
+            if block.iter().fold(true, |all, &x| all & inside(x)) {
+                continue;
+            }
+            for (l, &x) in (b * BLOCK..).zip(block) {
+                if inside(x) {
+                    continue;
+                }
+                for (e, &(sign, g, _)) in self.ext.iter().enumerate() {
+                    let v = sign * x;
+                    if v < g - band - slack {
+                        continue;
+                    }
+                    count[e] += usize::from(v >= g - band);
+                    visit(e, l, sign, v);
+                }
+            }
+        }
+        count
+    }
+
+    /// Whether the cell of grid point l (other than the extremum's own) may hold a value of
+    /// sign · R above `best`: its band bound and the interval bounds of its halves exceed it.
+    fn open(&self, e: usize, l: usize, sign: f64, v: f64, best: f64) -> bool {
+        let (band, slack) = (self.band, self.slack);
+        !(l == self.ext[e].2 || v + band + slack <= best || self.cell.bound(l, sign) + slack <= best)
+    }
+}
+
+/// The first grid maximum and minimum of `r` and their points: the values and points a scan
+/// with strict comparisons from r[0] finds, computed in [`BLOCK`] lanes (max and min are exact
+/// in any order) and then located by equality. A NaN at r[0] (which no comparison displaces)
+/// stays, as in the scan.
+fn grid_extrema(r: &[f64]) -> (f64, usize, f64, usize) {
+    let (mut hi, mut lo) = ([r[0]; BLOCK], [r[0]; BLOCK]);
+    for block in r.chunks_exact(BLOCK) {
+        for ((h, l), &x) in hi.iter_mut().zip(lo.iter_mut()).zip(block) {
+            *h = if x > *h { x } else { *h };
+            *l = if x < *l { x } else { *l };
+        }
+    }
+    let fold = |v: [f64; BLOCK], better: fn(f64, f64) -> bool| {
+        v.into_iter().fold(v[0], |a, x| if better(x, a) { x } else { a })
+    };
+    let (gmax, gmin) = (fold(hi, |x, a| x > a), fold(lo, |x, a| x < a));
+    // the first point holding the extremum (−0 and +0 compare equal: the value is taken there)
+    let lmax = r.iter().position(|&x| x == gmax).unwrap_or(0);
+    let lmin = r.iter().position(|&x| x == gmin).unwrap_or(0);
+    (r[lmax], lmax, r[lmin], lmin)
 }
 
 /// Grid points of the evaluation loops per block (n_t is a power of two ≥ 32).
@@ -194,6 +358,7 @@ impl<'a> SampleEvaluator<'a> {
                 blocks.extend(points.map(|l| -refiner.table(h, l).1));
             }
         }
+        let meshes = map.mesh_count();
         Self {
             map,
             layout: RecordLayout::new(map),
@@ -201,12 +366,21 @@ impl<'a> SampleEvaluator<'a> {
             nc,
             harmonics: map.harmonics.iter().map(|&n| f64::from(n)).collect(),
             blocks,
-            coef: vec![0.0; map.mesh_count() * nc],
-            sums: vec![[0.0; 3]; map.mesh_count()],
-            sum: vec![0.0; nc],
-            grid: vec![0.0; map.mesh_count() * nt],
+            coef: vec![0.0; meshes * nc],
+            sums: vec![[0.0; 3]; meshes],
+            sum: vec![0.0; map.stages.len() * nc],
+            sum_sums: vec![[0.0; 3]; map.stages.len()],
+            grid: vec![0.0; meshes * nt],
             inv: vec![0.0; nt],
-            ratio: vec![0.0; nt],
+            ratio: vec![0.0; meshes * nt],
+            extrema: vec![GridExtrema::default(); meshes],
+            specs: Vec::with_capacity(2 * meshes),
+            refined: Vec::with_capacity(2 * meshes),
+            candidates: Vec::new(),
+            candidates_of: vec![0..0; meshes],
+            candidates_refined: Vec::new(),
+            band_counts: vec![[0, 0]; meshes],
+            again: Again::default(),
             refiner,
             inputs: vec![(0.0, 0.0); map.columns.len()],
         }
@@ -264,10 +438,16 @@ impl<'a> SampleEvaluator<'a> {
     pub fn evaluate_coefficients(&mut self, row: &mut [f64]) {
         self.fill_grid();
         let h = TAU / self.nt as f64;
+        for k in 0..self.map.stages.len() {
+            self.stage_grid(k, h);
+        }
+        self.refine_primaries(h);
         let mut col = 1;
         let mut fallback = false;
+        let mut first = 0;
         for k in 0..self.map.stages.len() {
-            fallback |= self.stage(k, h, &mut row[col..]);
+            fallback |= self.stage(k, h, first, &mut row[col..]);
+            first += 2 * self.map.stages[k].meshes.len();
             col += 4 + 2 * self.map.stages[k].meshes.len();
         }
         let (ratio, loss) = self.min_force(h);
@@ -276,18 +456,17 @@ impl<'a> SampleEvaluator<'a> {
         row[col + 2] = f64::from(u8::from(fallback));
     }
 
-    /// Certified extrema of stage `k` into `out` ([lsc, lsc_min, argmax star, argmax θ,
-    /// maxima…, minima…]); returns whether a candidate limit was exceeded.
-    fn stage(&mut self, k: usize, h: f64, out: &mut [f64]) -> bool {
+    /// S of stage `k`, the ratio grids R_i(θ_l) = N F_i/S of its stars, their grid extrema and
+    /// curvature bounds.
+    fn stage_grid(&mut self, k: usize, h: f64) {
         let (nt, nc) = (self.nt, self.nc);
-        let map = self.map;
-        let meshes = &map.stages[k].meshes;
-        let n = meshes.len();
-        let stars = n as f64;
-        self.sum.iter_mut().for_each(|v| *v = 0.0);
+        let meshes = &self.map.stages[k].meshes;
+        let stars = meshes.len() as f64;
+        let sum = &mut self.sum[k * nc..(k + 1) * nc];
+        sum.iter_mut().for_each(|v| *v = 0.0);
         self.inv.iter_mut().for_each(|v| *v = 0.0);
         for &m in meshes {
-            for (s, c) in self.sum.iter_mut().zip(&self.coef[m * nc..(m + 1) * nc]) {
+            for (s, c) in sum.iter_mut().zip(&self.coef[m * nc..(m + 1) * nc]) {
                 *s += c;
             }
             for (s, g) in self.inv.iter_mut().zip(&self.grid[m * nt..(m + 1) * nt]) {
@@ -295,16 +474,90 @@ impl<'a> SampleEvaluator<'a> {
             }
         }
         self.inv.iter_mut().for_each(|s| *s = stars / *s);
-        let sum_sums = Trig { c: &self.sum, n: &self.harmonics }.sums();
+        let sum_sums = Trig { c: sum, n: &self.harmonics }.sums();
+        self.sum_sums[k] = sum_sums;
+        for &m in meshes {
+            let r = &mut self.ratio[m * nt..(m + 1) * nt];
+            for ((r, g), v) in r.iter_mut().zip(&self.grid[m * nt..(m + 1) * nt]).zip(&self.inv) {
+                *r = g * v;
+            }
+            let (gmax, lmax, gmin, lmin) = grid_extrema(r);
+            let b2 = curvature_bound(self.sums[m], self.sum[k * nc], sum_sums, stars);
+            self.extrema[m] = GridExtrema { gmax, lmax, gmin, lmin, c: 0.5 * b2 * h * h };
+        }
+    }
+
+    /// The refinements of every star's grid maximum and minimum cells (stage by stage, star by
+    /// star, maximum then minimum), side by side.
+    fn refine_primaries(&mut self, h: f64) {
+        self.specs.clear();
+        self.refined.clear();
+        if self.harmonics.is_empty() {
+            return;
+        }
+        let nt = self.nt;
+        for (k, st) in self.map.stages.iter().enumerate() {
+            let stars = st.meshes.len() as f64;
+            for &m in &st.meshes {
+                let e = self.extrema[m];
+                let cell = Cell { ratio: &self.ratio[m * nt..(m + 1) * nt], c: e.c };
+                self.specs.push(cell.spec(m, k, stars, e.lmax, 1.0, h));
+                self.specs.push(cell.spec(m, k, stars, e.lmin, -1.0, h));
+            }
+        }
+        self.refined.resize(self.specs.len(), (0.0, 0.0));
+        let cf = Coefficients { coef: &self.coef, sum: &self.sum, nc: self.nc };
+        refine_cells(&mut self.refiner, &cf, h, &self.specs, &mut self.refined, &mut self.again);
+        // every cell that may beat the first refinement of its extremum; the walk of
+        // `star_extrema` refines a subset of these one by one, so all are refined here side by
+        // side and it takes their results
+        self.candidates.clear();
+        let mut first = 0;
+        for (k, st) in self.map.stages.iter().enumerate() {
+            let stars = st.meshes.len() as f64;
+            for &m in &st.meshes {
+                let from = self.candidates.len();
+                let best = self.first_extrema(m, first, h).map(|e| e.0);
+                let walk = Walk::new(&self.ratio[m * nt..(m + 1) * nt], &self.extrema[m]);
+                self.band_counts[m] = walk.run(|e, l, sign, v| {
+                    if walk.open(e, l, sign, v, best[e]) {
+                        self.candidates.push(walk.cell.spec(m, k, stars, l, sign, h));
+                    }
+                });
+                self.candidates_of[m] = from..self.candidates.len();
+                first += 2;
+            }
+        }
+        self.candidates_refined.resize(self.candidates.len(), (0.0, 0.0));
+        refine_cells(
+            &mut self.refiner,
+            &cf,
+            h,
+            &self.candidates,
+            &mut self.candidates_refined,
+            &mut self.again,
+        );
+    }
+
+    /// The better of the grid extremum and the refinement of its cell, (sign · R, θ), for the
+    /// maximum and the minimum of mesh `m` (first refinements at `first`).
+    fn first_extrema(&self, m: usize, first: usize, h: f64) -> [(f64, f64); 2] {
+        let e = &self.extrema[m];
+        let better = |g: f64, l: usize, (v, t): (f64, f64)| if g > v { (g, l as f64 * h) } else { (v, t) };
+        [better(e.gmax, e.lmax, self.refined[first]), better(-e.gmin, e.lmin, self.refined[first + 1])]
+    }
+
+    /// Certified extrema of stage `k` into `out` ([lsc, lsc_min, argmax star, argmax θ,
+    /// maxima…, minima…]), its first refinements at `first` of the primaries; returns whether a
+    /// candidate limit was exceeded.
+    fn stage(&mut self, k: usize, h: f64, first: usize, out: &mut [f64]) -> bool {
+        let meshes = &self.map.stages[k].meshes;
+        let n = meshes.len();
         let mut fallback = false;
         let (mut best, mut best_star, mut best_theta) = (f64::NEG_INFINITY, 0, 0.0);
         let mut worst = f64::INFINITY;
         for (i, &m) in meshes.iter().enumerate() {
-            for ((r, g), v) in self.ratio.iter_mut().zip(&self.grid[m * nt..(m + 1) * nt]).zip(&self.inv) {
-                *r = g * v;
-            }
-            let b2 = curvature_bound(self.sums[m], self.sum[0], sum_sums, stars);
-            let ([vmax, vmin], tmax, over) = self.star_extrema(m, stars, b2, h);
+            let ([vmax, vmin], tmax, over) = self.star_extrema(m, h, first + 2 * i);
             fallback |= over;
             out[4 + i] = vmax;
             out[4 + n + i] = vmin;
@@ -320,69 +573,38 @@ impl<'a> SampleEvaluator<'a> {
         fallback
     }
 
-    /// The certified maximum and minimum of the ratio grid in `self.ratio` of mesh `m`:
-    /// ([max, min], θ of the max, whether more than [`CANDIDATE_LIMIT`] grid points lie within
-    /// the band h²/8 B₂ of a grid extremum).
+    /// The certified maximum and minimum of mesh `m`'s ratio grid (stage `k`; its first
+    /// refinements at `first`): ([max, min], θ of the max, whether more than
+    /// [`CANDIDATE_LIMIT`] grid points lie within the band h²/8 B₂ of a grid extremum).
     ///
     /// Every grid cell [θ_l − h/2, θ_l + h/2] that may hold a value beyond the best refined one
     /// is refined: the cell of the grid extremum first, then any other whose bound — the smaller
     /// of the band bound R(θ_l) + B₂h²/8 and the interval bounds of its two halves — exceeds it.
-    fn star_extrema(&mut self, m: usize, stars: f64, b2: f64, h: f64) -> ([f64; 2], f64, bool) {
-        let r = &self.ratio;
-        let (mut gmax, mut gmin, mut lmax, mut lmin) = (r[0], r[0], 0, 0);
-        for (l, &x) in r.iter().enumerate().skip(1) {
-            if x > gmax {
-                (gmax, lmax) = (x, l);
-            }
-            if x < gmin {
-                (gmin, lmin) = (x, l);
-            }
-        }
+    fn star_extrema(&self, m: usize, h: f64, first: usize) -> ([f64; 2], f64, bool) {
+        let nt = self.nt;
+        let e = self.extrema[m];
         // without harmonics every R_i is constant in θ: the grid value is exact
         if self.harmonics.is_empty() {
-            return ([gmax, gmin], 0.0, false);
+            return ([e.gmax, e.gmin], 0.0, false);
         }
-        let cell = Cell {
-            ratio: r,
-            fc: &self.coef[m * self.nc..(m + 1) * self.nc],
-            sum: &self.sum,
-            stars,
-            h,
-            c: 0.5 * b2 * h * h,
-        };
-        let refiner = &mut self.refiner;
-        let mut ext = [(1.0, gmax, lmax), (-1.0, -gmin, lmin)].map(|(sign, g, l)| {
-            let (v, t) = cell.refine(refiner, l, sign);
-            if g > v {
-                (g, l as f64 * h)
-            } else {
-                (v, t)
-            }
-        });
-        let band = 0.25 * cell.c;
-        // a few ulp of slack for the rounding of the grid values
-        let slack = 4.0 * f64::EPSILON * gmax.abs().max(gmin.abs());
-        let (hi, lo) = (gmax - band - slack, gmin + band + slack);
-        let mut count = [0, 0];
-        for (l, &x) in r.iter().enumerate() {
-            if x < hi && x > lo {
-                continue;
-            }
-            for (k, (sign, g, lg)) in [(1.0, gmax, lmax), (-1.0, -gmin, lmin)].into_iter().enumerate() {
-                let v = sign * x;
-                if v < g - band - slack {
-                    continue;
+        let first_best = self.first_extrema(m, first, h);
+        let mut ext = first_best;
+        let count = self.band_counts[m];
+        // the walk again, taking the refinements in the order they were listed: the cells open
+        // against the current best (a subset of those open against the first refinements)
+        let mut refined = self.candidates_refined[self.candidates_of[m].clone()].iter();
+        if refined.len() > 0 {
+            let walk = Walk::new(&self.ratio[m * nt..(m + 1) * nt], &e);
+            walk.run(|e, l, sign, v| {
+                if !walk.open(e, l, sign, v, first_best[e].0) {
+                    return;
                 }
-                count[k] += usize::from(v >= g - band);
-                let best = ext[k].0;
-                if l == lg || v + band + slack <= best || cell.bound(l, sign) + slack <= best {
-                    continue;
+                let Some(&res) = refined.next() else { return };
+                let best = ext[e].0;
+                if walk.open(e, l, sign, v, best) && res.0 > best {
+                    ext[e] = res;
                 }
-                let (val, t) = cell.refine(refiner, l, sign);
-                if val > best {
-                    ext[k] = (val, t);
-                }
-            }
+            });
         }
         ([ext[0].0, -ext[1].0], ext[0].1, count[0] > CANDIDATE_LIMIT || count[1] > CANDIDATE_LIMIT)
     }

@@ -48,11 +48,11 @@ pub fn series_skip(bound: f64) -> (usize, usize) {
 }
 
 /// Ratios of successive sine terms, innermost first: 1/((2k)(2k+1)) for k = 8 … 1 (to a¹⁷).
-const SINE: [f64; 8] =
+pub const SINE: [f64; 8] =
     [1.0 / 272.0, 1.0 / 210.0, 1.0 / 156.0, 1.0 / 110.0, 1.0 / 72.0, 1.0 / 42.0, 1.0 / 20.0, 1.0 / 6.0];
 
 /// Ratios of successive cosine terms, innermost first: 1/((2k−1)(2k)) for k = 9 … 1 (to a¹⁸).
-const COSINE: [f64; 9] = [
+pub const COSINE: [f64; 9] = [
     1.0 / 306.0,
     1.0 / 240.0,
     1.0 / 182.0,
