@@ -29,6 +29,7 @@ pub struct Trig<'a> {
 
 impl Trig<'_> {
     /// 𝒜_p = Σ n^p |C_n| for p = 0, 1, 2, with 𝒜₀ including |A₀|.
+    #[inline(always)]
     pub fn sums(&self) -> [f64; 3] {
         let mut a = [self.c[0].abs(), 0.0, 0.0];
         for (h, &n) in self.n.iter().enumerate() {
@@ -43,6 +44,7 @@ impl Trig<'_> {
 }
 
 /// B₂ ≥ max |R''| of R = N F/S (§2.4) from the sums 𝒜_p of F and of S, or ∞ when S may vanish.
+#[inline(always)]
 pub fn curvature_bound(af: [f64; 3], s0: f64, as_: [f64; 3], stars: f64) -> f64 {
     let smin = s0 - (as_[0] - s0.abs());
     if smin <= 0.0 {
@@ -57,6 +59,7 @@ pub fn curvature_bound(af: [f64; 3], s0: f64, as_: [f64; 3], stars: f64) -> f64 
 
 /// Lower bound of the minimum of F over the period from its grid minimum: min F ≥ grid min −
 /// h²/8 𝒜₂(F) (the minimiser is within h/2 of a grid point where F' = 0).
+#[inline(always)]
 pub fn force_min_slack(a2: f64, h: f64) -> f64 {
     h * h / 8.0 * a2
 }
@@ -64,6 +67,7 @@ pub fn force_min_slack(a2: f64, h: f64) -> f64 {
 /// Largest value over t ∈ [0, t_max] (t_max ≤ 1) of the bound a + (b − a) t + c t (1 − t) of a
 /// function with end values a (t = 0) and b (t = 1) on an interval where c = |f''|max h²/2: the
 /// linear interpolant plus the interpolation remainder.
+#[inline(always)]
 pub fn interval_bound(a: f64, b: f64, c: f64, t_max: f64) -> f64 {
     let at = |t: f64| a + (b - a) * t + c * t * (1.0 - t);
     let t = if c > 0.0 { (0.5 + (b - a) / (2.0 * c)).clamp(0.0, t_max) } else { 0.0 };
@@ -72,6 +76,7 @@ pub fn interval_bound(a: f64, b: f64, c: f64, t_max: f64) -> f64 {
 
 /// Start of the refinement from the grid values a, b, c at θ_g − h, θ_g, θ_g + h: the vertex of
 /// their parabola when it opens downwards, kept in the cell [−h/2, h/2] (0 otherwise).
+#[inline(always)]
 pub fn parabola_vertex(a: f64, b: f64, c: f64, h: f64) -> f64 {
     let curv = a - 2.0 * b + c;
     if curv < 0.0 {
@@ -162,6 +167,7 @@ pub struct Refiner {
     pow2: Vec<Cv>,
 }
 
+#[inline(always)]
 fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
 }
@@ -208,6 +214,7 @@ impl Refiner {
     }
 
     /// Expands F and S of `job` about its grid point into lane `k`.
+    #[inline(always)]
     fn expand(&mut self, k: usize, job: &Job) {
         self.f0[k] = job.fc[0];
         self.s0[k] = job.sc[0];
@@ -223,6 +230,7 @@ impl Refiner {
     /// the series of [`sin_cos_series`] (the same operations), e^{inδ} by repeated squaring,
     /// then u = F/S, u' = (F' − u S')/S, u'' = (F'' − 2u'S' − u S'')/S (the derivatives of
     /// F = u S) and R = N u.
+    #[inline(always)]
     fn ratio(&mut self, delta: &V, k: &V) -> (V, V, V) {
         let mut x = [0.0; LANES];
         for j in 0..LANES {
@@ -285,6 +293,7 @@ impl Refiner {
     /// (sign · R, δ) evaluated for job j. A Newton step whose predicted gain |R' · step|/2 is
     /// below ε|R|/2 ends a job (the value is then converged to round-off); a bisection step
     /// below [`STEP_TOLERANCE_RAD`] and the 12th iteration end it after one last evaluation.
+    #[inline(always)]
     pub fn refine_all<'j>(&mut self, jobs: impl Fn(usize) -> Job<'j>, h: f64, out: &mut [(f64, f64)]) {
         let idle = Lane { state: State::Idle, job: 0, lo: -h, hi: h, best: (f64::NEG_INFINITY, 0.0) };
         let mut lanes = [idle; LANES];
@@ -341,6 +350,7 @@ impl Refiner {
 /// One iteration of a lane at δ with (R, R', R'') and the Newton point: updates the bracket and
 /// δ; returns whether the job has ended (otherwise the state says whether one last evaluation
 /// follows).
+#[inline(always)]
 fn step(lane: &mut Lane, count: u32, (r, r1, r2): (f64, f64, f64), newton: f64, delta: &mut f64) -> bool {
     if r > lane.best.0 {
         lane.best = (r, *delta);
@@ -369,6 +379,7 @@ fn step(lane: &mut Lane, count: u32, (r, r1, r2): (f64, f64, f64), newton: f64, 
 }
 
 /// z^n from the squares z^(2^b) of the set bits of n, lane-wise.
+#[inline(always)]
 fn power(pow2: &[Cv], mut bits: u32) -> Cv {
     let mut acc = Cv { re: [1.0; LANES], im: [0.0; LANES] };
     while bits != 0 {

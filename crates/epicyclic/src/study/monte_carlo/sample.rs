@@ -135,6 +135,8 @@ pub struct SampleEvaluator<'a> {
     band_counts: Vec<[usize; 2]>,
     again: Again,
     refiner: Refiner,
+    /// The vector instruction set of this CPU.
+    arch: pulp::Arch,
     /// Source values of the current sample.
     pub inputs: Vec<(f64, f64)>,
 }
@@ -172,12 +174,14 @@ struct Cell<'c> {
 
 impl Cell<'_> {
     /// sign · R at grid point l (periodic).
+    #[inline(always)]
     fn v(&self, l: usize, sign: f64) -> f64 {
         // n_t is a power of two
         sign * self.ratio[l & (self.ratio.len() - 1)]
     }
 
     /// Upper bound of sign · R over the cell of l from the interval bounds of its two halves.
+    #[inline(always)]
     fn bound(&self, l: usize, sign: f64) -> f64 {
         let nt = self.ratio.len();
         let x = self.v(l, sign);
@@ -191,6 +195,7 @@ impl Cell<'_> {
 
     /// The refinement of the cell of l for the maximum of sign · R, started at the vertex of the
     /// parabola through the three grid values.
+    #[inline(always)]
     fn spec(&self, mesh: usize, stage: usize, stars: f64, l: usize, sign: f64, h: f64) -> Spec {
         let nt = self.ratio.len();
         let start = parabola_vertex(self.v(l + nt - 1, sign), self.v(l, sign), self.v(l + 1, sign), h);
@@ -206,6 +211,7 @@ struct Coefficients<'c> {
 }
 
 impl Coefficients<'_> {
+    #[inline(always)]
     fn job(&self, s: &Spec, delta0: f64) -> Job<'_> {
         let nc = self.nc;
         Job {
@@ -223,6 +229,7 @@ impl Coefficients<'_> {
 /// A refinement counts for its cell when it ends inside it, otherwise the cell is refined again
 /// from its grid point (as the spec's band search does; these second runs side by side too, the
 /// indices in `again`) and the better of the two counts.
+#[inline(always)]
 fn refine_cells(
     refiner: &mut Refiner,
     cf: &Coefficients,
@@ -270,6 +277,7 @@ struct Walk<'c> {
 }
 
 impl<'c> Walk<'c> {
+    #[inline(always)]
     fn new(ratio: &'c [f64], e: &GridExtrema) -> Self {
         Self {
             cell: Cell { ratio, c: e.c },
@@ -283,6 +291,7 @@ impl<'c> Walk<'c> {
     /// Calls `visit(e, l, sign, sign · R(θ_l))` for every grid point within the band plus slack
     /// of extremum e (0 the maximum, 1 the minimum), in grid order; returns how many lie within
     /// the band itself.
+    #[inline(always)]
     fn run(&self, mut visit: impl FnMut(usize, usize, f64, f64)) -> [usize; 2] {
         let (band, slack) = (self.band, self.slack);
         let (hi, lo) = (self.ext[0].1 - band - slack, -self.ext[1].1 + band + slack);
@@ -312,6 +321,7 @@ impl<'c> Walk<'c> {
 
     /// Whether the cell of grid point l (other than the extremum's own) may hold a value of
     /// sign · R above `best`: its band bound and the interval bounds of its halves exceed it.
+    #[inline(always)]
     fn open(&self, e: usize, l: usize, sign: f64, v: f64, best: f64) -> bool {
         let (band, slack) = (self.band, self.slack);
         !(l == self.ext[e].2 || v + band + slack <= best || self.cell.bound(l, sign) + slack <= best)
@@ -322,6 +332,7 @@ impl<'c> Walk<'c> {
 /// with strict comparisons from r[0] finds, computed in [`BLOCK`] lanes (max and min are exact
 /// in any order) and then located by equality. A NaN at r[0] (which no comparison displaces)
 /// stays, as in the scan.
+#[inline(always)]
 fn grid_extrema(r: &[f64]) -> (f64, usize, f64, usize) {
     let (mut hi, mut lo) = ([r[0]; BLOCK], [r[0]; BLOCK]);
     for block in r.chunks_exact(BLOCK) {
@@ -338,6 +349,21 @@ fn grid_extrema(r: &[f64]) -> (f64, usize, f64, usize) {
     let lmax = r.iter().position(|&x| x == gmax).unwrap_or(0);
     let lmin = r.iter().position(|&x| x == gmin).unwrap_or(0);
     (r[lmax], lmax, r[lmin], lmin)
+}
+
+/// [`SampleEvaluator::evaluate_coefficients`] as a [`pulp::WithSimd`] operation.
+struct Evaluate<'e, 'a> {
+    ev: &'e mut SampleEvaluator<'a>,
+    row: &'e mut [f64],
+}
+
+impl pulp::WithSimd for Evaluate<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        self.ev.evaluate_here(self.row);
+    }
 }
 
 /// Grid points of the evaluation loops per block (n_t is a power of two ≥ 32).
@@ -382,6 +408,7 @@ impl<'a> SampleEvaluator<'a> {
             band_counts: vec![[0, 0]; meshes],
             again: Again::default(),
             refiner,
+            arch: pulp::Arch::new(),
             inputs: vec![(0.0, 0.0); map.columns.len()],
         }
     }
@@ -413,6 +440,7 @@ impl<'a> SampleEvaluator<'a> {
 
     /// F_m(θ_l) = A₀ + Σ_r c_r basis_r(θ_l) of every mesh, in blocks of grid points held in
     /// registers (the same sum order as term by term, so the same values).
+    #[inline(always)]
     fn fill_grid(&mut self) {
         let (nt, nc) = (self.nt, self.nc);
         for m in 0..self.map.mesh_count() {
@@ -436,6 +464,17 @@ impl<'a> SampleEvaluator<'a> {
 
     /// Evaluates the current coefficients into `row`.
     pub fn evaluate_coefficients(&mut self, row: &mut [f64]) {
+        // compiled once per instruction set and chosen at run time (AVX2 where the CPU has it);
+        // every lane of every loop performs the scalar operations in the scalar order, without
+        // fused multiply-adds, so every instruction set gives the same bits
+        let arch = self.arch;
+        arch.dispatch(Evaluate { ev: self, row });
+    }
+
+    /// [`Self::evaluate_coefficients`] with the instruction set of the caller (inlined into
+    /// each of [`Evaluate`]'s versions).
+    #[inline(always)]
+    fn evaluate_here(&mut self, row: &mut [f64]) {
         self.fill_grid();
         let h = TAU / self.nt as f64;
         for k in 0..self.map.stages.len() {
@@ -458,6 +497,7 @@ impl<'a> SampleEvaluator<'a> {
 
     /// S of stage `k`, the ratio grids R_i(θ_l) = N F_i/S of its stars, their grid extrema and
     /// curvature bounds.
+    #[inline(always)]
     fn stage_grid(&mut self, k: usize, h: f64) {
         let (nt, nc) = (self.nt, self.nc);
         let meshes = &self.map.stages[k].meshes;
@@ -489,6 +529,7 @@ impl<'a> SampleEvaluator<'a> {
 
     /// The refinements of every star's grid maximum and minimum cells (stage by stage, star by
     /// star, maximum then minimum), side by side.
+    #[inline(always)]
     fn refine_primaries(&mut self, h: f64) {
         self.specs.clear();
         self.refined.clear();
@@ -541,6 +582,7 @@ impl<'a> SampleEvaluator<'a> {
 
     /// The better of the grid extremum and the refinement of its cell, (sign · R, θ), for the
     /// maximum and the minimum of mesh `m` (first refinements at `first`).
+    #[inline(always)]
     fn first_extrema(&self, m: usize, first: usize, h: f64) -> [(f64, f64); 2] {
         let e = &self.extrema[m];
         let better = |g: f64, l: usize, (v, t): (f64, f64)| if g > v { (g, l as f64 * h) } else { (v, t) };
@@ -550,6 +592,7 @@ impl<'a> SampleEvaluator<'a> {
     /// Certified extrema of stage `k` into `out` ([lsc, lsc_min, argmax star, argmax θ,
     /// maxima…, minima…]), its first refinements at `first` of the primaries; returns whether a
     /// candidate limit was exceeded.
+    #[inline(always)]
     fn stage(&mut self, k: usize, h: f64, first: usize, out: &mut [f64]) -> bool {
         let meshes = &self.map.stages[k].meshes;
         let n = meshes.len();
@@ -580,6 +623,7 @@ impl<'a> SampleEvaluator<'a> {
     /// Every grid cell [θ_l − h/2, θ_l + h/2] that may hold a value beyond the best refined one
     /// is refined: the cell of the grid extremum first, then any other whose bound — the smaller
     /// of the band bound R(θ_l) + B₂h²/8 and the interval bounds of its two halves — exceeds it.
+    #[inline(always)]
     fn star_extrema(&self, m: usize, h: f64, first: usize) -> ([f64; 2], f64, bool) {
         let nt = self.nt;
         let e = self.extrema[m];
@@ -609,8 +653,11 @@ impl<'a> SampleEvaluator<'a> {
         ([ext[0].0, -ext[1].0], ext[0].1, count[0] > CANDIDATE_LIMIT || count[1] > CANDIDATE_LIMIT)
     }
 
-    /// Grid minimum of F_m/F̄_m over all meshes, and whether the certified lower bound of some
-    /// F_m reaches zero (possible contact loss, §2.7).
+    /// Grid minimum of F_m/F̄_m over all meshes (the `min_force_ratio` column: not refined; it
+    /// exceeds the true minimum by at most max_m h²/8 𝒜₂(F_m)/F̄_m, tested in
+    /// tests/montecarlo_min_force.rs), and whether the certified lower bound of some F_m reaches
+    /// zero (possible contact loss, §2.7).
+    #[inline(always)]
     fn min_force(&self, h: f64) -> (f64, bool) {
         let nt = self.nt;
         let mut ratio = f64::INFINITY;
@@ -622,5 +669,44 @@ impl<'a> SampleEvaluator<'a> {
             ratio = ratio.min(gmin / fbar);
         }
         (ratio, loss)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::monte_carlo::{MonteCarlo, ToleranceSpec};
+    use pulp::Simd;
+
+    /// Records do not depend on the CPU (§5.2): the evaluation compiled for the baseline
+    /// instruction set (pulp's scalar path) and the one the dispatch picks on this machine (AVX2
+    /// where present) give the same bits for every column of 300 samples of both example
+    /// tolerance files; so does AVX2 explicitly where the CPU has it.
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let train = crate::model::preset("paper").expect("preset").validate().expect("valid");
+        for tol in [
+            include_str!("../../../../../examples/tolerances-fixed-6um.toml"),
+            include_str!("../../../../../examples/tolerances-class5.toml"),
+        ] {
+            let spec = ToleranceSpec::from_toml_str(tol).expect("parses");
+            let mc = MonteCarlo::new(&train, spec.validate(&train).expect("valid")).expect("linear");
+            let mut ev = SampleEvaluator::new(&mc.map);
+            let w = mc.layout.width();
+            let (mut a, mut b, mut c) = (vec![0.0; w], vec![0.0; w], vec![0.0; w]);
+            for i in 0..300 {
+                let mut inputs = vec![(0.0, 0.0); mc.map.columns.len()];
+                draw_inputs(&mc.map, mc.seed(), i, |_| 0, &mut inputs);
+                mc.map.coefficients_into(&inputs, &mut ev.coef);
+                ev.evaluate_coefficients(&mut a);
+                pulp::Scalar::new().vectorize(Evaluate { ev: &mut ev, row: &mut b });
+                #[cfg(target_arch = "x86_64")]
+                if let Some(v3) = pulp::x86::V3::try_new() {
+                    Simd::vectorize(v3, Evaluate { ev: &mut ev, row: &mut c });
+                    assert!(a.iter().zip(&c).all(|(x, y)| x.to_bits() == y.to_bits()), "sample {i}: AVX2");
+                }
+                assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "sample {i}: scalar");
+            }
+        }
     }
 }
