@@ -251,6 +251,13 @@ fn stream_to(store: &Store, mc: &MonteCarlo, samples: u64) -> Result<Records> {
     }
     let missing: Vec<usize> = (0..count).filter(|&c| parts[c].is_none()).collect();
     let done: u64 = parts.iter().flatten().map(|r| r.rows() as u64).sum();
+    if done > 0 {
+        eprintln!(
+            "resuming: {} of {count} chunks ({done} of {samples} samples) kept from an earlier run, {} to compute",
+            count - missing.len(),
+            missing.len()
+        );
+    }
     let bar = progress(samples);
     bar.set_position(done);
     bar.reset_eta();

@@ -13,7 +13,8 @@
 //!
 //! The output directory holds
 //! - `sweep.json`: the definition (base model as TOML, axes and their values, method, columns);
-//! - `sweep.csv`: one row per point (columns in [`epicyclic::study::RowLayout`]). While the sweep
+//! - `sweep.csv`: one row per point (columns in [`epicyclic::study::RowLayout`]; the last,
+//!   `warnings`, holds the point's warnings joined by ` | `, empty when none). While the sweep
 //!   runs it is the journal, rows appended in completion order; at the end of every run it is
 //!   rewritten sorted by grid index, so the finished file is the same on any number of threads;
 //! - `sweep.parquet` (feature `parquet`, on by default): the same table, rewritten atomically from
@@ -132,6 +133,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .num_threads(args.threads.map_or(0, usize::from))
         .build()
         .context("starting the worker threads")?;
+    if store.resumed > 0 {
+        eprintln!(
+            "resuming {}: {} of {} points kept from an earlier run, {} to compute",
+            args.out.display(),
+            store.resumed,
+            sweep.len(),
+            sweep.len() - store.resumed
+        );
+    }
     let bar = progress_bar(args.progress, sweep.len(), store.len());
     let started = Instant::now();
     let mut last_snapshot = Instant::now();
@@ -313,12 +323,14 @@ impl Summary<'_> {
         writeln!(out)?;
         self.print_table(out, &paths)?;
         if let Some((index, cells)) = self.failed_rows().next() {
-            let message = cells.last().map_or("", String::as_str);
+            let error = self.store.column("error");
+            let message = error.and_then(|k| cells.get(k)).map_or("", String::as_str);
             writeln!(out, "\npoint {index} failed: {message}")?;
             if failed > 1 {
                 writeln!(out, "({} more failed points; see the error column of {CSV_FILE})", failed - 1)?;
             }
         }
+        self.print_warned(out)?;
         writeln!(out)?;
         if store.len() < sweep.len() {
             writeln!(
@@ -339,6 +351,34 @@ impl Summary<'_> {
         if self.failed_now > 0 {
             eprintln!("warning: {} point(s) failed in this run; see {dir}/{CSV_FILE}", self.failed_now);
         }
+        Ok(())
+    }
+
+    /// The first point with warnings and how many have any (the `warnings` column), on stdout
+    /// and, counted, on stderr: a sweep never hides them.
+    fn print_warned(&self, out: &mut impl Write) -> Result<()> {
+        let Some(column) = self.store.column("warnings") else { return Ok(()) };
+        let mut warned = self
+            .store
+            .rows()
+            .iter()
+            .filter_map(|(i, c)| c.get(column).filter(|w| !w.is_empty()).map(|w| (i, w)));
+        let Some((index, first)) = warned.next() else { return Ok(()) };
+        let count = 1 + warned.count();
+        writeln!(out, "\npoint {index} has warnings: {first}")?;
+        if count > 1 {
+            writeln!(
+                out,
+                "({} more points with warnings; see the warnings column of {CSV_FILE})",
+                count - 1
+            )?;
+        }
+        let dir = self.args.out.display();
+        eprintln!(
+            "warning: {} of {} points have warnings; see the warnings column of {dir}/{CSV_FILE}",
+            count,
+            self.store.len()
+        );
         Ok(())
     }
 

@@ -19,8 +19,10 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Version tag of the directory layout.
-const FORMAT: &str = "epicyclic sweep 1";
+/// Version tag of the directory layout. Version 2 added the `warnings` column (the last).
+const FORMAT: &str = "epicyclic sweep 2";
+/// What each earlier version lacks, for the message that refuses to resume it.
+const EARLIER_FORMATS: [(&str, &str); 1] = [("epicyclic sweep 1", "its rows have no `warnings` column")];
 /// Name of the definition file.
 pub const DEFINITION_FILE: &str = "sweep.json";
 /// Name of the CSV journal and table.
@@ -161,6 +163,13 @@ impl Store {
                     def_path.display()
                 ))
             })?;
+            if let Some((_, lacks)) = EARLIER_FORMATS.iter().find(|(f, _)| *f == recorded.format) {
+                return Err(input_error(format!(
+                    "{} was written by an earlier version of epicyclic (`{}`: {lacks}), which this version (`{FORMAT}`) does not resume; use another --out directory, or delete it to compute the sweep again",
+                    dir.display(),
+                    recorded.format
+                )));
+            }
             if let Some(diff) = definition.difference(&recorded) {
                 return Err(input_error(format!(
                     "{} holds a different sweep ({diff}); use another --out directory, or delete it to start over",
@@ -295,6 +304,11 @@ impl Store {
     /// The columns.
     pub fn columns(&self) -> &[Column] {
         &self.columns
+    }
+
+    /// Position of the column named `name`.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
     }
 
     /// The definition as recorded in `sweep.json`.

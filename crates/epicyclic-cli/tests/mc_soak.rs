@@ -91,8 +91,14 @@ fn soak(kills: usize, samples: usize, records: &str, seed: u64) {
     let by_start =
         |out: &Path, start: usize| args(out, samples, records, if start % 2 == 0 { "1" } else { "2" });
     let total = samples.div_ceil(CHUNK);
-    let target =
-        Target { args: &by_start, progress: &chunk_count, total, after_unit_ms: 30, anytime_ms: 300 };
+    let target = Target {
+        args: &by_start,
+        progress: &chunk_count,
+        total,
+        after_unit_ms: 30,
+        anytime_ms: 300,
+        end_within: total,
+    };
     let tally = soak::kill_repeatedly(&target, &killed, kills, &mut fuzz::Rng::new(seed));
     run_to_end(&args(&killed, samples, records, "2"));
     eprintln!("{records}: {tally:?}, {:.1} s", start.elapsed().as_secs_f64());
@@ -147,6 +153,7 @@ fn interrupted_run_extended_to_twice_the_samples_matches_an_uninterrupted_one() 
         total: n.div_ceil(CHUNK),
         after_unit_ms: 10,
         anytime_ms: 100,
+        end_within: n.div_ceil(CHUNK),
     };
     soak::kill_repeatedly(&target, &killed, 3, &mut fuzz::Rng::new(3));
     assert!(!killed.join("summary.json").exists(), "the n run was not left interrupted");

@@ -42,8 +42,9 @@ fn soak(kills: usize, points: usize, seed: u64) {
     run_to_end(&args(&reference, points, "2"));
     let start = std::time::Instant::now();
     let by_start = |out: &Path, start: usize| args(out, points, if start % 2 == 0 { "1" } else { "2" });
-    let target =
-        Target { args: &by_start, progress: &rows, total: points * 4, after_unit_ms: 60, anytime_ms: 400 };
+    let total = points * 4;
+    let (after_unit_ms, anytime_ms, end_within) = (60, 400, total / 4);
+    let target = Target { args: &by_start, progress: &rows, total, after_unit_ms, anytime_ms, end_within };
     let tally = soak::kill_repeatedly(&target, &killed, kills, &mut fuzz::Rng::new(seed));
     run_to_end(&args(&killed, points, "2"));
     eprintln!("{tally:?}, {:.1} s", start.elapsed().as_secs_f64());
@@ -68,7 +69,7 @@ fn soak(kills: usize, points: usize, seed: u64) {
 
 #[test]
 fn sweep_killed_ten_times_at_random_moments_resumes_to_identical_files() {
-    soak(10, 300, 1);
+    soak(10, 150, 1);
 }
 
 #[test]

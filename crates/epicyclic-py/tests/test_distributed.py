@@ -274,3 +274,35 @@ def test_real_cluster_survives_a_killed_worker(tmp_path):
                 p.kill()
             p.wait(timeout=10)
         log.close()
+
+
+# the ring's eccentricity where the linear law goes into tension (from 60 µm on): chunks of 4
+# points give a chunk without warnings, one where they start and one where every row has them
+WARNED = {"errors.ring.eccentricity_um": "0:100:11"}
+
+
+def test_sweep_warnings_survive_chunks_dask_and_aggregate(tmp_path):
+    """The `warnings` column of a distributed sweep equals the one-call sweep's, read with
+    pandas, with dask (every chunk file has the same schema, text typed string even where all
+    cells are empty) and through `aggregate`."""
+    distributed.sweep("paper", WARNED, out=tmp_path, chunk=4)
+    whole = epicyclic.sweep("paper", WARNED)
+    assert list(whole["warnings"].notna()) == [False] * 6 + [True] * 5
+    assert distributed.load(tmp_path).equals(whole)
+    lazy = distributed.load(tmp_path, use_dask=True).compute().sort_values("index", ignore_index=True)
+    assert list(lazy["warnings"].fillna("")) == list(whole["warnings"].fillna(""))
+    assert distributed.aggregate(tmp_path).equals(whole)
+    assert distributed.aggregate(tmp_path, use_dask=True).equals(whole)
+
+
+def test_sweep_study_of_an_earlier_version_is_refused_naming_the_missing_column(tmp_path):
+    """A study.json without the column list (what versions before the `warnings` column wrote)
+    is refused, the message naming the column, and its files are left as they were."""
+    distributed.sweep("paper", SMALL, out=tmp_path, chunk=6)
+    path = tmp_path / "study.json"
+    definition = json.loads(path.read_text())
+    del definition["columns"]
+    path.write_text(json.dumps(definition, indent=2, sort_keys=True) + "\n")
+    with pytest.raises(ModelError) as info:
+        distributed.sweep("paper", SMALL, out=tmp_path, chunk=6)
+    assert info.value.field == "out" and "`warnings` column" in str(info.value), str(info.value)

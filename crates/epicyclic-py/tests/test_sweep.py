@@ -88,3 +88,21 @@ def test_bad_grid_raises_model_error_naming_the_axis():
     with pytest.raises(ModelError) as info:
         epicyclic.sweep("paper", {"stage1.drive_pressure_angle_deg": "20:34"})
     assert info.value.field == "stage1.drive_pressure_angle_deg"
+
+
+def test_warnings_column_holds_each_points_warnings_where_they_start():
+    """The ring's eccentricity 0–100 µm in 10 µm steps: the linear law carries tension from 60 µm
+    on (the minimum star LSC falls through zero between 50 and 60 µm). The `warnings` column (the
+    last) is None up to 50 µm and from 60 µm holds the tension warning of both stages; a point's
+    list is `split(" | ")`, the same messages `epicyclic.run` gives for that point."""
+    table = epicyclic.sweep("paper", {"errors.ring.eccentricity_um": "0:100:11"})
+    assert list(table.columns)[-1] == "warnings"
+    warned = [i for i, w in enumerate(table["warnings"].notna()) if w]
+    assert warned == list(range(6, 11))
+    for i in (5, 6, 10):
+        model = Model.preset("paper").set("errors.ring.eccentricity_um", float(table["errors.ring.eccentricity_um"][i]))
+        run = epicyclic.run(model)
+        expected = list(run.summary["warnings"])
+        got = table["warnings"][i].split(" | ") if i in warned else []
+        assert got == expected, i
+    assert all("carries tension" in w for w in table["warnings"][6:])

@@ -129,7 +129,8 @@ fn a_failing_point_records_its_error_and_does_not_stop_the_sweep() {
     assert_eq!(record.len(), layout.header().len());
     assert_eq!(record[2], "exact");
     assert_eq!(record[3], "failed");
-    assert_eq!(record.last().map(String::as_str), Some(error));
+    let error_column = layout.header().iter().position(|c| c == "error").expect("an error column");
+    assert_eq!(record[error_column], error);
 }
 
 #[test]

@@ -24,6 +24,9 @@ pub struct Target<'a> {
     pub after_unit_ms: usize,
     /// Longest random wait from the start for a kill at any moment, start-up included [ms].
     pub anytime_ms: usize,
+    /// A start aimed at the end waits for it only when at most this many units are left (else it
+    /// is killed after its next unit): a long study then is not run to its end over and over.
+    pub end_within: usize,
 }
 
 /// Where the kills landed.
@@ -92,8 +95,8 @@ pub fn assert_same_files(dir: &Path, reference: &Path) {
 /// Kills `target` running on `dir` until `kills` kills have landed, starting it again after each
 /// one (the directory is left as the last kill left it). Of five starts, one is killed at a
 /// random moment from its start (start-up included), one right after all its work is on disk
-/// (while the final files are written), and three a random moment after their next unit of work
-/// appears. A start that finishes before its kill is not counted, and its directory is removed so
+/// (while the final files are written; when at most `end_within` units are left), and the others
+/// a random moment after their next unit of work appears. A start that finishes before its kill is not counted, and its directory is removed so
 /// that the next start begins again from nothing.
 pub fn kill_repeatedly(target: &Target, dir: &Path, kills: usize, rng: &mut Rng) -> Tally {
     let mut tally = Tally::default();
@@ -105,7 +108,9 @@ pub fn kill_repeatedly(target: &Target, dir: &Path, kills: usize, rng: &mut Rng)
         let mut child = spawn(&(target.args)(dir, starts));
         match starts % 5 {
             0 => std::thread::sleep(Duration::from_millis(rng.below(target.anytime_ms.max(1)) as u64)),
-            3 => wait_while(&mut child, || (target.progress)(dir) < target.total),
+            3 if target.total - before.min(target.total) <= target.end_within => {
+                wait_while(&mut child, || (target.progress)(dir) < target.total)
+            }
             _ => {
                 wait_while(&mut child, || (target.progress)(dir) <= before);
                 std::thread::sleep(Duration::from_millis(rng.below(target.after_unit_ms.max(1)) as u64));

@@ -109,18 +109,25 @@ def sweep(
     numpy columns (``as_frame=False``). Columns: ``index``; one per axis, named by its path;
     ``method``; ``status`` (``ok``/``failed``); ``stage{k}_lsc``, ``stage{k}_peak_lsc`` [-];
     ``mean_output_torque_nm`` [N·m]; ``stage{k}_star{i}_max_lsc``, ``_min_lsc`` [-],
-    ``_mean_force_n`` [N]; ``error``. A failed point has NaN results and its message in
-    ``error``."""
+    ``_mean_force_n`` [N]; ``error``; ``warnings``. A failed point has NaN results and its message in
+    ``error``. ``warnings`` holds the point's warnings (those ``epicyclic run`` gives for its
+    model: a linear mesh in tension, an excitation near a natural frequency, ...) joined by
+    ``" | "``, ``None`` when there are none: ``df[df.warnings.notna()]`` are the points with a
+    warning, ``df.warnings.str.split(" | ")`` their lists."""
     m = as_model(model)
     callback, close = _progress(progress)
     try:
         d = _native.sweep(m.to_toml(), dict(grid), method=method, threads=threads, indices=indices, progress=callback)
     finally:
         close()
-    return _table(d["columns"], as_frame)
+    return _table(d["columns"], as_frame, typed_text=True)
 
 
-def _table(columns, as_frame: Optional[bool]):
+def _table(columns, as_frame: Optional[bool], typed_text: bool = False):
+    """The columns as a dict of numpy arrays or a DataFrame. ``typed_text``: every text column
+    of the frame has pandas' default text dtype, also one whose cells are all missing (without
+    it such a column is ``object``), so that a table read back from Parquet (text typed string)
+    equals it column for column."""
     data: Dict[str, Any] = {}
     for name, kind, values in columns:
         data[name] = np.array(values, dtype=object) if kind == "text" else values
@@ -132,7 +139,8 @@ def _table(columns, as_frame: Optional[bool]):
         if as_frame:
             raise
         return data
-    return pd.DataFrame({n: (list(v) if v.dtype == object else v) for n, v in data.items()})
+    text = pd.Series(["text"]).dtype if typed_text else None
+    return pd.DataFrame({n: (pd.Series(list(v), dtype=text) if v.dtype == object else v) for n, v in data.items()})
 
 
 def _progress(progress):

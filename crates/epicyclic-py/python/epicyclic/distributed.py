@@ -52,7 +52,7 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _definition(model: Model, grid: Dict[str, Any], method: Optional[str], chunk: int, points: int) -> Dict[str, Any]:
+def _definition(model: Model, grid: Dict[str, Any], method: Optional[str], chunk: int, points: int, columns: List[str]) -> Dict[str, Any]:
     return {
         "kind": "sweep",
         "model": model.to_toml(),
@@ -61,6 +61,9 @@ def _definition(model: Model, grid: Dict[str, Any], method: Optional[str], chunk
         "chunk": chunk,
         "points": points,
         "layout": f"{PARTITION}/chunk=C.parquet",
+        # the chunk files' columns: a study written with other columns (before the `warnings`
+        # column, say) is refused naming them, never resumed into a mixed table
+        "columns": columns,
     }
 
 
@@ -96,7 +99,10 @@ def sweep_chunk(model_toml: str, grid: Dict[str, Any], method: Optional[str], st
 
     model = Model(model_toml)
     table = run_sweep(model, grid, method=method, threads=threads, indices=(start, stop), as_frame=False)
-    arrow = pa.table({name: (list(v) if getattr(v, "dtype", None) == object else v) for name, v in table.items()})
+    # text columns typed string in every chunk, also one whose cells are all empty (no `error`,
+    # no `warnings`): otherwise pyarrow writes such a column as type null and the chunks of one
+    # study disagree on their schema (dask.dataframe reads them as one dataset)
+    arrow = pa.table({name: (pa.array(list(v), type=pa.string()) if getattr(v, "dtype", None) == object else v) for name, v in table.items()})
     _write_atomic(target, lambda tmp: pq.write_table(arrow, tmp, compression="zstd"))
     return path
 
@@ -123,9 +129,9 @@ def sweep(
         raise ModelError(f"chunk = {chunk}: expected at least 1 grid point per chunk", "chunk")
     m = as_model(model)
     plain = _grid(grid)
-    points = _points(m, plain, method)
+    points, columns = _points(m, plain, method)
     root = Path(out)
-    _claim(root, _definition(m, plain, method, chunk, points))
+    _claim(root, _definition(m, plain, method, chunk, points, columns))
     tasks = [
         (m.to_toml(), plain, method, c * chunk, min((c + 1) * chunk, points), str(root / PARTITION / _chunk_name(c)), threads)
         for c in range(-(-points // chunk))
@@ -137,13 +143,14 @@ def sweep(
     return client.gather(futures)
 
 
-def _points(model: Model, grid: Dict[str, Any], method: Optional[str]) -> int:
-    """Number of grid points; checks the grid (every value applied alone) before any work."""
+def _points(model: Model, grid: Dict[str, Any], method: Optional[str]) -> Tuple[int, List[str]]:
+    """Number of grid points and the table's column names; checks the grid (every value applied
+    alone) before any work."""
     from . import _native
 
     # an empty index range solves nothing but builds and checks the whole study
     d = _native.sweep(model.to_toml(), grid, method=method, threads=1, indices=(0, 0))
-    return int(d["points"])
+    return int(d["points"]), [name for name, _, _ in d["columns"]]
 
 
 def _study_key(root: Path) -> str:
@@ -156,10 +163,27 @@ def _claim(root: Path, definition: Dict[str, Any]) -> None:
     path = root / DEFINITION
     text = json.dumps(definition, indent=2, sort_keys=True) + "\n"
     if path.exists():
-        if path.read_text(encoding="utf-8") != text:
-            raise ModelError(f"{root} holds a different study (see {path}); use another directory", "out")
+        recorded = path.read_text(encoding="utf-8")
+        if recorded != text:
+            raise ModelError(f"{root} holds {_difference(json.loads(recorded), definition)} (see {path}); use another directory", "out")
         return
     _write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+
+
+def _difference(recorded: Dict[str, Any], definition: Dict[str, Any]) -> str:
+    """What a recorded study is, against ``definition``: a different study, or this sweep as an
+    earlier version wrote it, with other columns."""
+    def others(d: Dict[str, Any]) -> Dict[str, Any]:
+        return {k: v for k, v in d.items() if k != "columns"}
+
+    if recorded.get("kind") != "sweep" or others(recorded) != others(definition):
+        return "a different study"
+    if "columns" not in recorded:
+        lacking = "no `warnings` column (it predates the column list in study.json)"
+    else:
+        missing = [c for c in definition["columns"] if c not in recorded["columns"]]
+        lacking = f"other columns (without {', '.join(f'`{c}`' for c in missing)})" if missing else "other columns"
+    return f"this sweep as an earlier version of epicyclic wrote it, with {lacking}; its chunk files cannot be resumed into this version's table"
 
 
 def chunk_paths(out: Union[str, "os.PathLike[str]"], point: Union[int, str] = "all") -> List[Path]:

@@ -146,11 +146,15 @@ impl Sweep {
     pub fn run_point(&self, index: usize) -> Result<SweepRow, StudyError> {
         let point = self.point(index)?;
         let values = point.iter().map(|(_, v)| v.to_string()).collect();
-        let result = match self.document(index) {
-            Ok(doc) => super::point::evaluate_document(&doc, self.method).map_err(|e| e.to_string()),
+        let solved = match self.document(index) {
+            Ok(doc) => super::point::assess_document(&doc, self.method).map_err(|e| e.to_string()),
             Err(e) => Err(e.to_string()),
         };
-        Ok(SweepRow { index, values, method: self.method, result })
+        let (result, warnings) = match solved {
+            Ok((sharing, warnings)) => (Ok(sharing), warnings),
+            Err(e) => (Err(e), Vec::new()),
+        };
+        Ok(SweepRow { index, values, method: self.method, result, warnings })
     }
 
     /// The table layout of this study's rows.

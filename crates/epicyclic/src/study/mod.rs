@@ -59,10 +59,11 @@ mod table;
 pub use axis::{linspace, Axis, AxisSource, ValueKind};
 pub use grid::{Grid, Sweep};
 pub use point::{
-    evaluate, evaluate_document, simulation_config, simulation_config_of, SweepMethod, SweepRow,
+    assess_document, evaluate, evaluate_document, simulation_config, simulation_config_of, SweepMethod,
+    SweepRow,
 };
 pub use runner::RunReport;
-pub use table::{format_float, Column, ColumnKind, RowLayout, STATUS_FAILED, STATUS_OK};
+pub use table::{format_float, Column, ColumnKind, RowLayout, STATUS_FAILED, STATUS_OK, WARNING_SEPARATOR};
 
 use crate::model::ModelError;
 #[cfg(doc)]

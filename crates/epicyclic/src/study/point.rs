@@ -3,7 +3,10 @@
 use super::StudyError;
 use crate::analysis::LoadSharing;
 use crate::model::{Document, GearTrain, SimulationSettings, TrainSpec};
+use crate::planetary_summary::PlanetarySummary;
 use crate::solve::{Method, NullObserver, SimConfig};
+use crate::summary::RunSummary;
+use crate::validity::tension_warnings;
 use crate::{
     sim_config, sim_config_of, Error, PeriodicRun, PlanetaryRun, PlanetarySimulationRun, RunOptions,
     SimulationRun,
@@ -76,6 +79,13 @@ pub struct SweepRow {
     /// Load sharing over the analysis window, or why the point failed (an invalid model, a failed
     /// solve, an undefined LSC).
     pub result: Result<LoadSharing, String>,
+    /// The warnings on a solved point, as `epicyclic run` (method `exact`) or `simulate` (`hht`,
+    /// `dopri5`) gives them for the point's model: validation warnings first, then the validity
+    /// warnings on the results ([`crate::validity`]: tension in a linear mesh, an excitation near
+    /// a natural frequency, a time step too coarse), each once; a topology model solved exactly
+    /// also lists its validation warnings and a linear mesh in tension, as a star train does.
+    /// Empty for a failed point.
+    pub warnings: Vec<String>,
 }
 
 impl SweepRow {
@@ -128,6 +138,58 @@ pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadShar
     let (topology, system, settings, _) = PlanetarySimulationRun::prepare(spec, &Default::default())?;
     let config = simulation_config_of(&settings, method).unwrap_or_else(|| sim_config_of(&settings));
     Ok(PlanetarySimulationRun::of(topology, system, settings, config, &mut NullObserver)?.sharing?)
+}
+
+/// [`evaluate_document`] with the point's warnings (see [`SweepRow::warnings`]): the same load
+/// sharing, and the `warnings` of the run summary (`RunSummary`, `PlanetarySummary`) that
+/// `epicyclic run` or `simulate` prints for the model (for a topology model solved exactly, also its
+/// validation warnings and the tension warnings of a linear mesh, as for a star train). Costs a modal analysis more than
+/// [`evaluate_document`] (the resonance check).
+pub fn assess_document(doc: &Document, method: SweepMethod) -> Result<(LoadSharing, Vec<String>), Error> {
+    let (sharing, warnings) = match doc {
+        Document::Star(spec) => assess(spec, method)?,
+        Document::Topology(spec) if method == SweepMethod::Exact => {
+            let run = PlanetaryRun::new(spec, RunOptions::default())?;
+            let mut warnings = run.topology.warnings.clone();
+            warnings.extend(PlanetarySummary::periodic(String::new(), &run).warnings);
+            // as the star train's exact run (`RunSummary::steady`): a linear mesh in tension
+            warnings.extend(tension_warnings(&run.system, &run.steady.sharing));
+            (run.steady.sharing, warnings)
+        }
+        Document::Topology(spec) => {
+            let (topology, system, settings, _) = PlanetarySimulationRun::prepare(spec, &Default::default())?;
+            let config = simulation_config_of(&settings, method).unwrap_or_else(|| sim_config_of(&settings));
+            let run = PlanetarySimulationRun::of(topology, system, settings, config, &mut NullObserver)?;
+            let warnings = PlanetarySummary::simulation(String::new(), &run).warnings;
+            (run.sharing?, warnings)
+        }
+    };
+    Ok((sharing, once_each(warnings)))
+}
+
+/// A star train's load sharing and warnings ([`assess_document`]).
+fn assess(spec: &TrainSpec, method: SweepMethod) -> Result<(LoadSharing, Vec<String>), Error> {
+    if method == SweepMethod::Exact {
+        let run = PeriodicRun::new(spec)?;
+        let warnings = RunSummary::periodic(String::new(), &run).warnings;
+        return Ok((run.sharing, warnings));
+    }
+    let train = spec.validate()?;
+    let config = simulation_config(&train, method).unwrap_or_else(|| sim_config(&train));
+    let run = SimulationRun::new(train, config, &mut NullObserver)?;
+    let warnings = RunSummary::simulation(String::new(), &run).warnings;
+    Ok((run.sharing?, warnings))
+}
+
+/// `warnings` in their order with repeats removed.
+fn once_each(warnings: Vec<String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(warnings.len());
+    for w in warnings {
+        if !out.contains(&w) {
+            out.push(w);
+        }
+    }
+    out
 }
 
 /// Validates `spec` and computes its load sharing with `method`.

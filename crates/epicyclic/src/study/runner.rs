@@ -83,6 +83,7 @@ impl Sweep {
             values: self.grid().point(index).unwrap_or_default().iter().map(|(_, v)| v.to_string()).collect(),
             method: self.method(),
             result: Err(message),
+            warnings: Vec::new(),
         };
         match catch_unwind(AssertUnwindSafe(|| self.run_point(index))) {
             Ok(Ok(row)) => row,

@@ -14,6 +14,12 @@
 //! | `stage{k}_star{i}_max_lsc`, `_min_lsc` | extremes of star i's instantaneous LSC |
 //! | `stage{k}_star{i}_mean_force_n` | window mean of star i's mesh force [N] |
 //! | `error` | why a point failed (empty when `ok`) |
+//! | `warnings` | the point's warnings ([`SweepRow::warnings`]: those `epicyclic run` or `simulate` gives for its model, e.g. tension in a linear mesh, a resonance), joined by [`WARNING_SEPARATOR`]; empty when none |
+//!
+//! `warnings` is one text cell so that the table stays one row per point: in pandas,
+//! `df[df.warnings.notna()]` are the points with a warning and
+//! `df.warnings.str.split(" | ")` gives each point's list (an empty CSV cell, or a Parquet
+//! null, reads as a missing value). No warning text contains the separator.
 //!
 //! For a model in the topology form (PLANETARY.md) a stage is a mesh group (`stage1` the first
 //! group, as `sharing.stages[]` of `epicyclic run`) and a star a planet of the set.
@@ -23,6 +29,9 @@
 //! of stars beyond a point's star count, are empty. No cell contains a line break.
 
 use super::{Grid, SweepRow, ValueKind};
+
+/// Separator of the messages in a `warnings` cell.
+pub const WARNING_SEPARATOR: &str = " | ";
 
 /// Number of stages of the two-stage star train ([`crate::model::GearTrain::stages`]).
 const STAGES: usize = 2;
@@ -119,6 +128,7 @@ impl RowLayout {
             }
         }
         out.push(col("error".into(), ColumnKind::Text));
+        out.push(col("warnings".into(), ColumnKind::Text));
         out
     }
 
@@ -163,6 +173,7 @@ impl RowLayout {
                 out.push(one_line(message));
             }
         }
+        out.push(one_line(&row.warnings.join(WARNING_SEPARATOR)));
         out
     }
 }
