@@ -142,9 +142,10 @@ pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadShar
 
 /// [`evaluate_document`] with the point's warnings (see [`SweepRow::warnings`]): the same load
 /// sharing, and the `warnings` of the run summary (`RunSummary`, `PlanetarySummary`) that
-/// `epicyclic run` or `simulate` prints for the model (for a topology model solved exactly, also its
-/// validation warnings and the tension warnings of a linear mesh, as for a star train). Costs a modal analysis more than
-/// [`evaluate_document`] (the resonance check).
+/// `epicyclic run` or `simulate` prints for the model (for a topology model solved exactly, also
+/// its validation warnings and the tension warnings of a linear mesh, as for a star train).
+/// Costs a modal analysis more than [`evaluate_document`] (the resonance check): about twice the
+/// time of an exact point of the `paper` model.
 pub fn assess_document(doc: &Document, method: SweepMethod) -> Result<(LoadSharing, Vec<String>), Error> {
     let (sharing, warnings) = match doc {
         Document::Star(spec) => assess(spec, method)?,
