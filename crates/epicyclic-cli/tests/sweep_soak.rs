@@ -36,14 +36,16 @@ fn rows(dir: &Path) -> usize {
 }
 
 /// Kills `kills` times at random moments (seeded), resuming each time; then finishes and checks.
-fn soak(kills: usize, points: usize, seed: u64) {
+/// A start aimed at the end of the sweep (one in five) waits for it when at most `end_within`
+/// rows are left.
+fn soak(kills: usize, points: usize, end_within: usize, seed: u64) {
     let dir = scratch_dir("epicyclic-soak-");
     let (reference, killed) = (dir.path().join("reference"), dir.path().join("killed"));
     run_to_end(&args(&reference, points, "2"));
     let start = std::time::Instant::now();
     let by_start = |out: &Path, start: usize| args(out, points, if start % 2 == 0 { "1" } else { "2" });
     let total = points * 4;
-    let (after_unit_ms, anytime_ms, end_within) = (60, 400, total / 4);
+    let (after_unit_ms, anytime_ms) = (60, 400);
     let target = Target { args: &by_start, progress: &rows, total, after_unit_ms, anytime_ms, end_within };
     let tally = soak::kill_repeatedly(&target, &killed, kills, &mut fuzz::Rng::new(seed));
     run_to_end(&args(&killed, points, "2"));
@@ -69,11 +71,12 @@ fn soak(kills: usize, points: usize, seed: u64) {
 
 #[test]
 fn sweep_killed_ten_times_at_random_moments_resumes_to_identical_files() {
-    soak(10, 150, 1);
+    // short enough to run to its end: kills also land in the final sorted rewrite
+    soak(10, 150, 600, 1);
 }
 
 #[test]
 #[ignore = "100 kills (about a minute): cargo test --release -p epicyclic-cli --test sweep_soak -- --ignored --nocapture"]
 fn sweep_killed_a_hundred_times_resumes_to_identical_files() {
-    soak(100, 2000, 2);
+    soak(100, 2000, 2000, 2);
 }
