@@ -143,3 +143,51 @@ fn a_directory_of_the_layout_without_warnings_is_refused_naming_the_cause() {
     assert!(message.contains("epicyclic sweep 1") && message.contains("`warnings` column"), "{message}");
     assert_eq!(std::fs::read_to_string(dir.path().join("sweep.csv")).expect("csv"), old, "left untouched");
 }
+
+/// A sweep (`--method exact`) of a planetary model with time-varying mesh stiffness solves each
+/// point as `run` does (monodromy shooting, not the constant-stiffness harmonic solution): every
+/// group LSC of the row is bitwise the one `run --format json` prints for that point.
+#[test]
+fn time_varying_planetary_sweep_rows_are_the_run_of_each_point() {
+    let dir = scratch_dir("epicyclic-sweep-warnings-tv-");
+    let out = dir.path().to_str().expect("utf-8");
+    // both meshes rectangular, everything damped (the case of tests/planetary.rs)
+    let tv: Vec<String> = [
+        "planet_set[0].steps[0].meshes[0].stiffness_model=Rectangular",
+        "planet_set[0].steps[0].meshes[1].stiffness_model=Rectangular",
+        "planet_set[0].steps[0].meshes[0].damping_ns_per_m=1e4",
+        "planet_set[0].steps[0].meshes[1].damping_ns_per_m=1e4",
+        "planet_set[0].bearing.radial_ns_per_m=1e3",
+        "planet_set[0].bearing.tangential_ns_per_m=1e3",
+        "member[0].support.radial_ns_per_m=1e3",
+        "member[1].support.radial_ns_per_m=1e3",
+        "member[2].support.radial_ns_per_m=1e3",
+    ]
+    .iter()
+    .flat_map(|s| ["--set".to_string(), s.to_string()])
+    .collect();
+    let tv: Vec<&str> = tv.iter().map(String::as_str).collect();
+    let values = ["[{planet=1,tangential=5.0}]", "[{planet=1,tangential=10.0}]"];
+    let param = format!("planet_set[0].pin_errors_um={}", values.join(","));
+    // time-varying stiffness is not time-invariant: the sweep's default would be hht
+    let sweep = [
+        &["sweep", "--preset", "demo-30-30-90", "--method", "exact", "--param", &param, "--out", out][..],
+        &tv,
+    ]
+    .concat();
+    let o = epicyclic(&sweep);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (row, value) in rows(dir.path()).iter().zip(values) {
+        assert_eq!(row["status"], "ok", "{}", row["error"]);
+        let set = format!("planet_set[0].pin_errors_um={value}");
+        let run =
+            [&["run", "--preset", "demo-30-30-90", "--format", "json", "--set", &set][..], &tv].concat();
+        let r = epicyclic(&run);
+        assert!(r.status.success(), "{}", stderr(&r));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&r)).expect("JSON");
+        for (k, stage) in json["sharing"]["stages"].as_array().expect("stages").iter().enumerate() {
+            let cell: f64 = row[&format!("stage{}_lsc", k + 1)].parse().expect("number");
+            assert_eq!(cell.to_bits(), stage["lsc"].as_f64().expect("lsc").to_bits(), "{value}, group {k}");
+        }
+    }
+}

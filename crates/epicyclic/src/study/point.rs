@@ -125,8 +125,9 @@ pub fn simulation_config_of(s: &SimulationSettings, method: SweepMethod) -> Opti
 }
 
 /// Validates a model in either form and computes its load sharing with `method`: a topology
-/// model by [`PlanetaryPeriodic`] (exact, or shooting for a time-varying mesh stiffness) or [`PlanetarySimulationRun`] (time integration with its
-/// `[simulation]` settings), a star train by [`evaluate`].
+/// model by [`PlanetaryPeriodic`] (exact, or shooting for a time-varying mesh stiffness) or
+/// [`PlanetarySimulationRun`] (time integration with its `[simulation]` settings), a star train
+/// by [`evaluate`].
 pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadSharing, Error> {
     let spec = match doc {
         Document::Star(spec) => return evaluate(spec, method),
@@ -153,12 +154,16 @@ pub fn assess_document(doc: &Document, method: SweepMethod) -> Result<(LoadShari
     let (sharing, warnings) = match doc {
         Document::Star(spec) => assess(spec, method)?,
         Document::Topology(spec) if method == SweepMethod::Exact => {
-            let run = PlanetaryRun::new(spec, RunOptions::default())?;
-            let mut warnings = run.topology.warnings.clone();
-            warnings.extend(PlanetarySummary::periodic(String::new(), &run).warnings);
+            let run = PlanetaryPeriodic::new(spec, RunOptions::default())?;
+            let mut warnings = run.topology().warnings.clone();
+            warnings.extend(PlanetarySummary::of_periodic(String::new(), &run).warnings);
             // as the star train's exact run (`RunSummary::steady`): a linear mesh in tension
-            warnings.extend(tension_warnings(&run.system, &run.steady.sharing));
-            (run.steady.sharing, warnings)
+            warnings.extend(tension_warnings(run.system(), run.sharing()));
+            let sharing = match run {
+                PlanetaryPeriodic::Exact(r) => r.steady.sharing,
+                PlanetaryPeriodic::TimeVarying(r) => r.sharing,
+            };
+            (sharing, warnings)
         }
         Document::Topology(spec) => {
             let (topology, system, settings, _) = PlanetarySimulationRun::prepare(spec, &Default::default())?;
