@@ -368,6 +368,13 @@ fn stream_to(store: &Store, mc: &MonteCarlo, samples: u64, keep: bool) -> Result
         }
         parts.push(if keep { part } else { None });
     }
+    if done > 0 {
+        eprintln!(
+            "resuming: {} of {count} chunks ({done} of {samples} samples) kept from an earlier run, {} to compute",
+            count - missing.len(),
+            missing.len()
+        );
+    }
     let bar = progress(samples);
     bar.set_position(done);
     bar.reset_eta();
