@@ -4,7 +4,7 @@
 
 use crate::analysis::{pin_load_sharing, AnalysisError, LoadSharing, PinLoadSharing};
 use crate::assembly::{assemble_topology, AssemblyError, System};
-use crate::math::{is_positive_definite, symmetric_eigen, Matrix};
+use crate::math::is_positive_definite;
 use crate::model::{SimulationSettings, Topology, TopologySpec};
 use crate::run::{integrate_window, Error, RunOptions, SteadyState};
 use crate::solve::{common_period_s, Observer, RunOutcome, SimConfig, Trajectory};
@@ -106,30 +106,9 @@ impl PlanetarySimulationRun {
     }
 }
 
-/// Number of zero eigenvalues of M^{-1/2} K M^{-1/2} (relative 1e-10 of the largest): rigid-body
-/// modes of the structural stiffness `k`.
-pub(crate) fn free_rotations(system: &System, k: &Matrix) -> usize {
-    let n = system.dof_count();
-    let s: Vec<f64> = system.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
-    let mut a = Matrix::zeros(n, n);
-    for j in 0..n {
-        for i in 0..n {
-            a.set(i, j, s[i] * k.get(i, j) * s[j]);
-        }
-    }
-    let Some((ev, _)) = symmetric_eigen(&a) else { return n };
-    let top = ev.iter().copied().fold(0.0, f64::max);
-    ev.iter().filter(|&&v| v.abs() <= 1e-10 * top).count()
-}
-
 fn check_anchored(system: &System, carrier_speed: f64) -> Result<(), AssemblyError> {
-    let r = free_rotations(system, &system.stiffness_at_rest());
-    if r > 0 {
-        let hint = format!(
-            "train has {r} free rotation(s): give it as many torsional references (held members, shafts) as its mobility, or use `modes`, which reports rigid-body modes"
-        );
-        return Err(AssemblyError::Singular { hint });
-    }
+    // a mechanism or a near-singular at-rest K, in words naming members, planets and fields
+    crate::diagnose::check_stiffness(system).map_err(|d| AssemblyError::Singular { hint: d.message })?;
     if !is_positive_definite(&system.stiffness) {
         let hint =
             format!("centripetal softening exceeds support stiffness at Ω_c = {carrier_speed:.4} rad/s");

@@ -16,7 +16,7 @@ pub use pin_load::{pin_load_sharing, PinLoadSharing};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
     /// Σ_j F_{k,j} ≤ 0 at some sample: the LSC is undefined there.
-    #[error("load sharing of {stage} is undefined at t = {t_s} s: the total mesh force {total_n} N is not positive")]
+    #[error("load sharing of {stage} is undefined at t = {} s: the total mesh force {} N is not positive (the tooth errors' forces outweigh the transmitted load, or no load is transmitted)", crate::model::human_number(*t_s), crate::model::human_number(*total_n))]
     UndefinedLsc {
         /// Stage name.
         stage: String,

@@ -59,6 +59,7 @@ pub use statics::QuasiStatic;
 
 use crate::analysis::AnalysisError;
 use crate::assembly::AssemblyError;
+use crate::model::human_number;
 use crate::solve::IntegrationError;
 
 /// Errors of the contact model.
@@ -85,8 +86,24 @@ pub enum ContactError {
         /// Size of the last update [m].
         step_m: f64,
     },
+    /// The quasi-static Newton update is far larger than the iteration can travel: the
+    /// equilibrium lies where no spring holds the bodies (a spring too soft for the load, or a
+    /// load too large), far outside the tooth geometry.
+    #[error("the quasi-static contact equilibrium at t = {} s lies about {} m from the nominal state (Newton's last update), beyond the {} m the contact iteration can travel: the train is too soft for its load (the softest spring is {softest}; the largest applied torque {} N·m)", human_number(*t_s), approx(*distance_m), human_number(*travel_m), human_number(*torque_nm))]
+    FarEquilibrium {
+        /// Time [s].
+        t_s: f64,
+        /// Size of the last (full) Newton update [m].
+        distance_m: f64,
+        /// The longest distance the limited iteration travels [m].
+        travel_m: f64,
+        /// The softest structural spring, with its field and value.
+        softest: String,
+        /// The largest applied torque at full load [N·m].
+        torque_nm: f64,
+    },
     /// The quasi-static Newton matrix is singular: some chain has lost all contact.
-    #[error("the quasi-static contact stiffness is singular at t = {t_s:.6e} s: a chain of bodies has lost all contact")]
+    #[error("the quasi-static contact stiffness is singular at t = {t_s:.6e} s: a chain of bodies has lost all contact (the tooth errors or the loads carry a body off its meshes, where no spring holds it)")]
     StaticSingular {
         /// Time [s].
         t_s: f64,
@@ -100,6 +117,11 @@ pub enum ContactError {
     /// The request cannot be served by the contact model.
     #[error("{0}")]
     Unsupported(String),
+}
+
+/// A derived length to three significant digits: `4.73e1` reads `47.3`.
+fn approx(v: f64) -> String {
+    human_number(format!("{v:.2e}").parse().unwrap_or(v))
 }
 
 #[cfg(test)]

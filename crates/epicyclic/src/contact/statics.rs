@@ -70,7 +70,21 @@ impl<'a> QuasiStatic<'a> {
             }
             previous = size;
         }
-        Err(ContactError::StaticDiverged { t_s: t, iterations: MAX_ITERATIONS, step_m: previous })
+        Err(self.divergence(t, previous))
+    }
+
+    /// Why the iteration stopped: an update far beyond the distance all iterations can travel
+    /// means an equilibrium the contact model cannot reach (the model's cause, named); anything
+    /// else is a true non-convergence.
+    fn divergence(&self, t: f64, step_m: f64) -> ContactError {
+        let travel_m = f64::from(MAX_ITERATIONS) * self.step_limit_m;
+        if step_m > 10.0 * travel_m {
+            let model = self.ev.model();
+            let torque_nm = model.loads.iter().map(|l| l.1.abs()).fold(0.0, f64::max);
+            let softest = crate::diagnose::softest_spring(&model.layout);
+            return ContactError::FarEquilibrium { t_s: t, distance_m: step_m, travel_m, softest, torque_nm };
+        }
+        ContactError::StaticDiverged { t_s: t, iterations: MAX_ITERATIONS, step_m }
     }
 
     /// Initial guess at t: the previous solution turned on by the nominal rotation, or the rigid

@@ -56,7 +56,8 @@ pub(super) fn damped_modes(
     groups: &[Range<usize>],
 ) -> Result<(Vec<DampedEigenvalue>, Vec<Option<ModalDamping>>), ModalError> {
     let a = balanced_state_matrix(system, modes);
-    let evd = general_eigen(&a).ok_or(ModalError::EigenFailed { what: "state-space".into() })?;
+    let evd =
+        general_eigen(&a).ok_or_else(|| super::eigen_failure(system, &a, "damped state", "state-space"))?;
     let n = modes.len();
     let mut eigen = Vec::new();
     let mut weights = Vec::new();

@@ -99,10 +99,19 @@ pub fn train_modes(system: &System) -> Result<TrainModes, ModalError> {
     let n = system.dof_count();
     let s = inverse_sqrt_mass(system)?;
     let k0 = system.stiffness_at_rest();
-    let (lam, psi) =
-        symmetric_eigen(&scaled(&k0, &s)).ok_or(ModalError::EigenFailed { what: "undamped".into() })?;
+    let reduced = scaled(&k0, &s);
+    let (lam, psi) = symmetric_eigen(&reduced)
+        .ok_or_else(|| super::eigen_failure(system, &reduced, "mass-normalised stiffness", "undamped"))?;
     let top = lam.iter().copied().fold(0.0, f64::max);
     let rigid: Vec<usize> = (0..n).filter(|&r| lam[r].abs() <= RIGID_TOL * top).collect();
+    // the springs' own mechanisms are the rigid-body modes; more zeros are round-off of masses
+    // and stiffnesses too far apart (a 1e300 N/m mesh made every other mode "rigid")
+    let free = crate::diagnose::free_motion_count(system);
+    // (a non-finite ω², an overflow of masses far apart, is named by the output guard below)
+    if rigid.len() != free && lam.iter().all(|l| l.is_finite()) {
+        let d = crate::diagnose::mass_scaled_diagnosis(system, (&lam, &psi), free, RIGID_TOL);
+        return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[0], diagnosis: d.message });
+    }
     let flex: Vec<usize> = (0..n).filter(|r| !rigid.contains(r)).collect();
     let speed = system.frame.as_ref().and_then(|f| f.body_speed_rad_per_s.first().copied()).unwrap_or(0.0);
     let mut raw: Vec<(f64, Vec<Complex>)> = Vec::new();
@@ -110,7 +119,8 @@ pub fn train_modes(system: &System) -> Result<TrainModes, ModalError> {
     if system.is_symmetric() && speed == 0.0 {
         for &r in &flex {
             if lam[r] < 0.0 {
-                return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[r] });
+                let d = crate::diagnose::mass_scaled_diagnosis(system, (&lam, &psi), free, RIGID_TOL);
+                return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[r], diagnosis: d.message });
             }
             let v = (0..n).map(|i| Complex { re: s[i] * psi.get(i, r), im: 0.0 }).collect();
             raw.push((lam[r].sqrt(), v));
@@ -206,7 +216,9 @@ fn gyroscopic(
     let c = project(&scaled(system.damping_eff(), s), psi, flex);
     let w0: Vec<f64> = flex.iter().map(|&f| lam[f].max(0.0).sqrt()).collect();
     if let Some(i) = w0.iter().position(|&w| w == 0.0) {
-        return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[flex[i]] });
+        let free = n - r;
+        let d = crate::diagnose::mass_scaled_diagnosis(system, (lam, psi), free, RIGID_TOL);
+        return Err(ModalError::NotPositiveDefinite { eigenvalue: lam[flex[i]], diagnosis: d.message });
     }
     let mut a = Matrix::zeros(2 * r, 2 * r);
     for i in 0..r {
@@ -216,7 +228,8 @@ fn gyroscopic(
             a.set(r + i, r + j, -c.get(i, j));
         }
     }
-    let evd = general_eigen(&a).ok_or(ModalError::EigenFailed { what: "gyroscopic".into() })?;
+    let evd = general_eigen(&a)
+        .ok_or_else(|| super::eigen_failure(system, &a, "gyroscopic state", "gyroscopic"))?;
     let top = evd.values.iter().map(|z| z.abs()).fold(0.0, f64::max);
     let mut max_re: f64 = 0.0;
     for (lam, v) in evd.values.iter().zip(&evd.vectors) {

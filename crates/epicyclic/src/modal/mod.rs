@@ -77,11 +77,15 @@ pub enum ModalError {
         /// The entry [kg].
         mass_kg: f64,
     },
-    /// An eigenvalue ω² of K̃ is not positive: some motion meets no spring.
-    #[error("eigenvalue ω² = {eigenvalue} (rad/s)² is not positive: the stiffness matrix is singular")]
+    /// An eigenvalue ω² of K̃ = M^{-1/2} K M^{-1/2} is not positive (or round-off beyond the
+    /// model's mechanisms): the masses and stiffnesses span more than double precision resolves.
+    #[error("{diagnosis}")]
     NotPositiveDefinite {
         /// The offending eigenvalue [(rad/s)²].
         eigenvalue: f64,
+        /// The motions at round-off, the spread of masses and the stiffest spring, in words
+        /// ([`crate::diagnose::mass_scaled_diagnosis`]).
+        diagnosis: String,
     },
     /// The eigen-solver did not converge or gave non-finite values.
     #[error("the {what} eigenvalue problem could not be solved")]
@@ -96,6 +100,21 @@ pub enum ModalError {
     /// a 1e-300 kg body on a 1e8 N/m spring.
     #[error("non-finite result: {0}")]
     NonFinite(String),
+}
+
+/// Why an eigen-solver failed on `matrix`: entries beyond what it can scale are the model's values
+/// (non-finite result, the springs, dampers and masses named); otherwise the solver failed on
+/// the `what` problem.
+pub(crate) fn eigen_failure(
+    system: &crate::assembly::System,
+    matrix: &crate::math::Matrix,
+    name: &str,
+    what: &str,
+) -> ModalError {
+    match crate::diagnose::state_matrix_diagnosis(system, matrix, name) {
+        Some(why) => ModalError::NonFinite(why),
+        None => ModalError::EigenFailed { what: what.into() },
+    }
 }
 
 /// The output guard of the modal layer: the first mode (1-based in the message) whose natural
@@ -114,8 +133,9 @@ pub(crate) fn check_finite_modes<'a>(
             continue;
         };
         return Err(ModalError::NonFinite(format!(
-            "the {what} of mode {} (natural frequency {omega} rad/s): check for a mass or stiffness many orders of magnitude from the others",
-            r + 1
+            "the {what} of mode {} (natural frequency {} rad/s): check for a mass, stiffness or damping many orders of magnitude from the others",
+            r + 1,
+            crate::model::human_number(omega)
         )));
     }
     Ok(())

@@ -47,10 +47,11 @@ pub fn undamped_modes(system: &System) -> Result<UndampedModes, ModalError> {
             reduced.set(i, j, inv_sqrt_m[i] * k.get(i, j) * inv_sqrt_m[j]);
         }
     }
-    let (lambda, psi) =
-        symmetric_eigen(&reduced).ok_or(ModalError::EigenFailed { what: "undamped".into() })?;
+    let (lambda, psi) = symmetric_eigen(&reduced)
+        .ok_or_else(|| super::eigen_failure(system, &reduced, "mass-normalised stiffness", "undamped"))?;
     if let Some(&bad) = lambda.iter().find(|l| !(**l > 0.0 && l.is_finite())) {
-        return Err(ModalError::NotPositiveDefinite { eigenvalue: bad });
+        let d = crate::diagnose::mass_scaled_diagnosis(system, (&lambda, &psi), 0, 0.0);
+        return Err(ModalError::NotPositiveDefinite { eigenvalue: bad, diagnosis: d.message });
     }
     let mut shapes = Matrix::zeros(n, n);
     for r in 0..n {

@@ -111,10 +111,25 @@ impl StiffnessVariation {
     }
 }
 
+/// Above this many contact lines in the plane of action, [`contact_line_length_m`] sums the
+/// lines in closed form instead of one by one: real gears have a few (ε_α + ε_β ≲ 10), and an
+/// absurd face width (8e13 mm gave 2e12 lines) must not make one evaluation last minutes.
+const LINES_SUMMED_ONE_BY_ONE: f64 = 4096.0;
+
 /// Total contact-line length L(τ) [m] of a helical mesh with transverse contact ratio ε_α, base
 /// pitch p_bt [m], face width b [m] and base helix angle β_b [rad] (MODEL.md §6.4).
 pub fn contact_line_length_m(tau: f64, eps: f64, pitch_m: f64, width_m: f64, base_helix_rad: f64) -> f64 {
     let g_alpha = eps * pitch_m;
+    let tan_b = base_helix_rad.tan();
+    let reach = g_alpha + width_m * tan_b;
+    if tan_b != 0.0 && reach / pitch_m > LINES_SUMMED_ONE_BY_ONE {
+        return long_face_line_length_m(tau, g_alpha, pitch_m, width_m, base_helix_rad);
+    }
+    summed_line_length_m(tau, g_alpha, pitch_m, width_m, base_helix_rad)
+}
+
+/// L(τ) line by line: line j sits at c_j = (τ + j) p_bt along the plane of action.
+fn summed_line_length_m(tau: f64, g_alpha: f64, pitch_m: f64, width_m: f64, base_helix_rad: f64) -> f64 {
     let tan_b = base_helix_rad.tan();
     let reach = g_alpha + width_m * tan_b;
     let mut total = 0.0;
@@ -136,4 +151,62 @@ pub fn contact_line_length_m(tau: f64, eps: f64, pitch_m: f64, width_m: f64, bas
         j += 1.0;
     }
     total
+}
+
+/// L(τ) of a helical mesh with many lines (β_b ≠ 0): with a = min(g_α, b tan β_b) and
+/// B = max(g_α, b tan β_b), a line at c < a has length c / sin β_b (it rises from the corner), a
+/// line at a ≤ c ≤ B spans the plateau min(g_α / tan β_b, b) / cos β_b, and a line at
+/// B < c ≤ g_α + b tan β_b has (g_α + b tan β_b − c) / sin β_b. The rising and falling lines
+/// (about ε_α each) are summed one by one, the plateau lines counted.
+fn long_face_line_length_m(tau: f64, g_alpha: f64, pitch_m: f64, width_m: f64, base_helix_rad: f64) -> f64 {
+    let tan_b = base_helix_rad.tan();
+    let face = width_m * tan_b;
+    let (low, high, reach) = (g_alpha.min(face), g_alpha.max(face), g_alpha + face);
+    let at = |j: f64| (tau + j) * pitch_m;
+    let mut total = 0.0;
+    let mut j = 0.0;
+    while at(j) < low {
+        total += at(j) / tan_b;
+        j += 1.0;
+    }
+    let last_plateau = (high / pitch_m - tau).floor();
+    if last_plateau >= j {
+        total += (last_plateau - j + 1.0) * low / tan_b;
+        j = last_plateau + 1.0;
+    }
+    while at(j) <= reach {
+        total += (reach - at(j)).max(0.0) / tan_b;
+        j += 1.0;
+    }
+    total / base_helix_rad.cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // The closed form counts the plateau lines that the line-by-line sum adds one at a time, so
+    // both give the same L(τ) up to the sum's round-off: n additions of terms of similar size
+    // lose at most n ε relative, 2e4 × 1.1e-16 ≈ 2e-12 for the widest case here, well inside 1e-10.
+    #[test]
+    fn contact_lines_in_closed_form_equal_the_line_by_line_sum() {
+        let (eps, pitch) = (1.62, 8.86e-3);
+        for beta in [0.05_f64, 0.2, 0.6] {
+            for width in [0.08, 2.0, 40.0, 400.0] {
+                for k in 0..37 {
+                    let tau = f64::from(k) / 37.0;
+                    let summed = summed_line_length_m(tau, eps * pitch, pitch, width, beta);
+                    let closed = long_face_line_length_m(tau, eps * pitch, pitch, width, beta);
+                    assert!(
+                        (closed - summed).abs() <= 1e-10 * summed,
+                        "β {beta} b {width} τ {tau}: {closed} vs {summed}"
+                    );
+                }
+            }
+        }
+        // the public function switches to the closed form only past the line limit, and stays fast
+        let huge = contact_line_length_m(0.3, eps, pitch, 8e10, 0.2);
+        let mean = eps * 8e10 / 0.2_f64.cos();
+        assert!((huge / mean - 1.0).abs() < 1e-6, "{}", huge / mean);
+    }
 }
