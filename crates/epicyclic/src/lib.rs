@@ -20,6 +20,7 @@ pub mod assembly;
 pub mod contact;
 pub mod diagnose;
 pub mod gear;
+pub mod guard;
 pub mod math;
 pub mod mesh;
 pub mod modal;

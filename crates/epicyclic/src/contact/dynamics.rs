@@ -160,6 +160,9 @@ impl ContactRun {
             iterations += u64::from(qs.iterations);
             samples.push(model.sample(t, qs.state().0, qs.flanks()));
         }
+        if let Some(what) = crate::guard::contact_samples(&samples) {
+            return Err(ContactError::NonFinite(what));
+        }
         let end = times.last().map_or(0.0, |t| t * (1.0 + 1e-9) + 1e-12);
         let sharing = load_sharing(model, &samples, end);
         Ok(Self { samples, sharing, outcome: None, static_iterations: iterations })
@@ -175,6 +178,9 @@ impl ContactRun {
     ) -> Result<Self, ContactError> {
         let mut recorder = ContactRecorder::new(model, window.0);
         let outcome = simulate(model, config, start_s, &mut recorder)?;
+        if let Some(what) = crate::guard::contact_samples(&recorder.samples) {
+            return Err(ContactError::NonFinite(what));
+        }
         let sharing = load_sharing(model, &recorder.samples, window.1);
         Ok(Self { samples: recorder.samples, sharing, outcome: Some(outcome), static_iterations: 0 })
     }

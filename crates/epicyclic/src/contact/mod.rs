@@ -114,6 +114,9 @@ pub enum ContactError {
     /// Load sharing is undefined.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// An output is not finite (the first one named): finite inputs whose scales overflow.
+    #[error("non-finite result: {0}")]
+    NonFinite(String),
     /// The request cannot be served by the contact model.
     #[error("{0}")]
     Unsupported(String),

@@ -118,10 +118,18 @@ pub fn simulation_config_of(s: &SimulationSettings, method: SweepMethod) -> Opti
 /// model by [`PlanetaryRun`] (exact) or [`PlanetarySimulationRun`] (time integration with its
 /// `[simulation]` settings), a star train by [`evaluate`].
 pub fn evaluate_document(doc: &Document, method: SweepMethod) -> Result<LoadSharing, Error> {
-    let spec = match doc {
-        Document::Star(spec) => return evaluate(spec, method),
-        Document::Topology(spec) => spec,
+    let sharing = match doc {
+        Document::Star(spec) => evaluate(spec, method)?,
+        Document::Topology(spec) => evaluate_topology(spec, method)?,
     };
+    // the row's boundary: every number of it finite, or the first that is not named
+    match crate::guard::load_sharing(&sharing) {
+        Some(what) => Err(Error::NonFinite(what)),
+        None => Ok(sharing),
+    }
+}
+
+fn evaluate_topology(spec: &crate::model::TopologySpec, method: SweepMethod) -> Result<LoadSharing, Error> {
     if method == SweepMethod::Exact {
         return Ok(PlanetaryRun::new(spec, RunOptions::default())?.steady.sharing);
     }
