@@ -155,6 +155,25 @@ fn an_absurd_face_width_no_longer_hangs_simulate() {
     assert!(start.elapsed() < std::time::Duration::from_secs(60), "{:?}", start.elapsed());
 }
 
+// The CLI campaign's seed 4001 found `stiffness` still running after 60 s at a face width of
+// 9.2e18 mm: the potential-energy slice formula stepped through 1e17 tooth pairs. The pairs on
+// the plateau are now counted (a library test checks the count against the pair-by-pair sum).
+#[test]
+fn an_absurd_face_width_no_longer_hangs_stiffness() {
+    let start = std::time::Instant::now();
+    let o = epicyclic(&[
+        "stiffness",
+        "--preset",
+        "adams-paper",
+        "--set",
+        "stage2.face_width_mm=9223372036854775807",
+        "--set",
+        "stage1.face_width_mm=2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(start.elapsed() < std::time::Duration::from_secs(60), "{:?}", start.elapsed());
+}
+
 // `--help` states the rule and README's table holds every code (checked against the binary's
 // own text, so neither can drift from exit.rs).
 #[test]

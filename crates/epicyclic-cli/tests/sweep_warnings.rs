@@ -58,13 +58,15 @@ fn tension_warnings_are_in_exactly_the_rows_where_a_linear_mesh_goes_into_tensio
         assert_eq!(got, expected, "point {i} ({value} µm)");
         let tension = got.iter().any(|w| w.contains("carries tension"));
         assert_eq!(tension, min_lsc(row) <= 0.0, "point {i}: min LSC {}", min_lsc(row));
-        if !cell.is_empty() {
+        if tension {
             warned.push(i);
         }
+        // the paper preset's mesh stiffness (≈ 1 m of face width) is warned about at every point
+        assert!(got.iter().any(|w| w.contains("ISO 6336 estimate")), "point {i}: {got:?}");
     }
-    assert_eq!(warned, (6..11).collect::<Vec<_>>(), "the warning starts at 60 µm");
-    assert!(stdout(&o).contains("point 6 has warnings: stage 1"), "{}", stdout(&o));
-    assert!(stderr(&o).contains("5 of 11 points have warnings"), "{}", stderr(&o));
+    assert_eq!(warned, (6..11).collect::<Vec<_>>(), "the tension warning starts at 60 µm");
+    assert!(stdout(&o).contains("point 0 has warnings: stage1.mesh_stiffness"), "{}", stdout(&o));
+    assert!(stderr(&o).contains("11 of 11 points have warnings"), "{}", stderr(&o));
     #[cfg(feature = "parquet")]
     assert_eq!(parquet_warnings(&dir.path().join("sweep.parquet")), {
         rows.iter().map(|r| Some(r["warnings"].clone()).filter(|w| !w.is_empty())).collect::<Vec<_>>()

@@ -161,9 +161,86 @@ pub fn mesh_sum(
         }
         return width_m * sum;
     }
+    if (path_m + lead_m) / pitch_m > PAIRS_SUMMED_ONE_BY_ONE {
+        return plateau_counted_sum(tau, pitch_m, path_m, lead_m, &cumulative) * width_m / lead_m;
+    }
     while c - lead_m <= path_m {
         sum += cumulative(c.min(path_m)) - cumulative((c - lead_m).max(0.0));
         c += pitch_m;
     }
     sum * width_m / lead_m
+}
+
+/// Above this many pairs in contact (a lead of thousands of base pitches: a face width far
+/// beyond any gear) the pairs on the plateau are counted instead of summed one by one, so the
+/// work stays bounded; below it the sum is the one-by-one loop, bit for bit as before.
+const PAIRS_SUMMED_ONE_BY_ONE: f64 = 4096.0;
+
+/// Σ_j [𝒦(min(c_j, g_α)) − 𝒦(max(c_j − L, 0))] over c_j = (τ + j) p_b with c_j − L ≤ g_α, for a
+/// lead L > g_α: the pairs with g_α ≤ c_j ≤ L all contribute 𝒦(g_α) − 𝒦(0), and are counted;
+/// the rising pairs (c_j < g_α) and the falling ones (c_j > L), about ε_α each, are summed.
+fn plateau_counted_sum(
+    tau: f64,
+    pitch_m: f64,
+    path_m: f64,
+    lead_m: f64,
+    cumulative: &impl Fn(f64) -> f64,
+) -> f64 {
+    let term = |j: f64| {
+        let c = (tau + j) * pitch_m;
+        cumulative(c.min(path_m)) - cumulative((c - lead_m).max(0.0))
+    };
+    let first_plateau = (path_m / pitch_m - tau).ceil().max(0.0);
+    let last_plateau = (lead_m / pitch_m - tau).floor();
+    let mut sum = 0.0;
+    let mut j = 0.0;
+    while j < first_plateau {
+        sum += term(j);
+        j += 1.0;
+    }
+    if last_plateau >= first_plateau {
+        sum += (last_plateau - first_plateau + 1.0) * (cumulative(path_m) - cumulative(0.0));
+        j = last_plateau + 1.0;
+    }
+    // the falling pairs: at most g_α / p_b + 1 of them, stepped by an integer count, since at a
+    // lead of 1e17 pitches j + 1 rounds back to j
+    let falling = ((path_m + lead_m) / pitch_m - tau).floor() - j + 1.0;
+    let falling = falling.clamp(0.0, (path_m / pitch_m).ceil() + 2.0) as usize;
+    for k in 0..falling {
+        sum += term(j + k as f64);
+    }
+    sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A smooth 𝒦 on a path of 1.6 base pitches (p_b = 1): 𝒦(ξ) = ξ² (3 − ξ).
+    fn cumulative(x: f64) -> f64 {
+        let x = x.clamp(0.0, 1.6);
+        x * x * (3.0 - x)
+    }
+
+    #[test]
+    fn counted_plateau_equals_the_pair_by_pair_sum() {
+        // 3000 pairs (below the switch, so mesh_sum is the pair-by-pair loop): the two sums differ
+        // by round-off only, ≤ n ε ≈ 7e-13 relative for n = 3000 terms of one sign.
+        for tau in [0.0, 0.137, 0.5, 0.999] {
+            let (pitch, path, lead, width) = (1.0, 1.6, 2998.3, 0.08);
+            let looped = mesh_sum(tau, pitch, path, lead, width, cumulative, |_| 0.0);
+            let counted = plateau_counted_sum(tau, pitch, path, lead, &cumulative) * width / lead;
+            assert!(((looped - counted) / looped).abs() < 1e-11, "τ {tau}: {looped} vs {counted}");
+        }
+    }
+
+    #[test]
+    fn an_absurd_lead_is_summed_in_bounded_work_and_tends_to_the_mean() {
+        // L = 1e17 p_b: the pair-by-pair loop would take 1e17 steps. Every pair but ~2 ε_α is on
+        // the plateau, so k → b 𝒦(g_α) / p_b to O(g_α / L).
+        let (pitch, path, lead, width) = (1.0, 1.6, 1e17, 1e15);
+        let k = mesh_sum(0.3, pitch, path, lead, width, cumulative, |_| 0.0);
+        let mean = width * cumulative(path) / pitch;
+        assert!(k.is_finite() && ((k - mean) / mean).abs() < 1e-9, "{k} vs {mean}");
+    }
 }
