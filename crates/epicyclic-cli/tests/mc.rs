@@ -10,10 +10,12 @@ fn example(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name).display().to_string()
 }
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("epicyclic-mc-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+/// A self-removing scratch directory (gone when the guard drops, also when a test fails) and
+/// the path of an `--out` directory inside it, not yet created.
+fn tmp(name: &str) -> (tempfile::TempDir, PathBuf) {
+    let guard = common::scratch_dir("epicyclic-mc-");
+    let d = guard.path().join(name);
+    (guard, d)
 }
 
 /// Every file under `dir` (relative path, bytes), sorted.
@@ -71,7 +73,7 @@ fn set_changes_the_model() {
 #[test]
 fn killed_and_resumed_run_is_byte_identical() {
     let tol = example("tolerances-class5.toml");
-    let (a, b) = (tmp("killed"), tmp("whole"));
+    let ((_ga, a), (_gb, b)) = (tmp("killed"), tmp("whole"));
     let args = |d: &Path| {
         vec![
             "mc".to_string(),
@@ -126,7 +128,7 @@ fn killed_and_resumed_run_is_byte_identical() {
 #[test]
 fn extension_keeps_chunks_and_a_changed_seed_is_refused() {
     let tol = example("tolerances-class5.toml");
-    let d = tmp("extend");
+    let (_guard, d) = tmp("extend");
     let dir = d.display().to_string();
     let run = |n: &str, seed: &str| {
         epicyclic(&[
