@@ -287,7 +287,8 @@ def test_sweep_warnings_survive_chunks_dask_and_aggregate(tmp_path):
     cells are empty) and through `aggregate`."""
     distributed.sweep("paper", WARNED, out=tmp_path, chunk=4)
     whole = epicyclic.sweep("paper", WARNED)
-    assert list(whole["warnings"].notna()) == [False] * 6 + [True] * 5
+    # every paper-preset row carries the ISO 6336 stiffness warning; the tension one starts at 60 µm
+    assert ["carries tension" in w for w in whole["warnings"]] == [False] * 6 + [True] * 5
     assert distributed.load(tmp_path).equals(whole)
     lazy = distributed.load(tmp_path, use_dask=True).compute().sort_values("index", ignore_index=True)
     assert list(lazy["warnings"].fillna("")) == list(whole["warnings"].fillna(""))

@@ -97,12 +97,14 @@ def test_warnings_column_holds_each_points_warnings_where_they_start():
     list is `split(" | ")`, the same messages `epicyclic.run` gives for that point."""
     table = epicyclic.sweep("paper", {"errors.ring.eccentricity_um": "0:100:11"})
     assert list(table.columns)[-1] == "warnings"
-    warned = [i for i, w in enumerate(table["warnings"].notna()) if w]
+    # the paper preset's mesh stiffness (about 1 m of face width) is warned about at every point
+    assert all("ISO 6336 estimate" in w for w in table["warnings"])
+    warned = [i for i, w in enumerate(table["warnings"]) if "carries tension" in w]
     assert warned == list(range(6, 11))
     for i in (5, 6, 10):
         model = Model.preset("paper").set("errors.ring.eccentricity_um", float(table["errors.ring.eccentricity_um"][i]))
         run = epicyclic.run(model)
         expected = list(run.summary["warnings"])
-        got = table["warnings"][i].split(" | ") if i in warned else []
+        got = table["warnings"][i].split(" | ")
         assert got == expected, i
     assert all("carries tension" in w for w in table["warnings"][6:])
