@@ -14,7 +14,7 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use epicyclic::model::{Document, ValidModel};
 use epicyclic::study::monte_carlo::{
-    linear_shares, sobol, summarise, MonteCarlo, Records, SobolIndex, SobolOutput, ToleranceSpec,
+    linear_shares, sobol, summarise, MonteCarlo, Records, SobolIndex, SobolOutput, ToleranceSpec, TrainFacts,
 };
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -126,49 +126,6 @@ pub struct LoadedModel {
     pub tolerances: ToleranceSpec,
 }
 
-/// What a report says about the train: planets (stars) per group and each group's mesh
-/// stiffness (star train: its two stages; planetary: its mesh groups, at least two entries, NaN
-/// for a missing second group).
-pub struct TrainFacts {
-    /// Stars or planets per stage.
-    pub stars: usize,
-    /// One entry per stage (mesh group).
-    pub stages: Vec<StageFacts>,
-}
-
-/// One stage (mesh group) of [`TrainFacts`].
-pub struct StageFacts {
-    /// Mean mesh stiffness [N/m].
-    pub stiffness_n_per_m: f64,
-}
-
-impl TrainFacts {
-    /// The facts of a validated model.
-    pub fn of(model: &ValidModel) -> Self {
-        let (stars, mut stiffness): (usize, Vec<f64>) = match model {
-            ValidModel::Star(t) => (t.star_count(), t.stages.iter().map(|s| s.stiffness_n_per_m).collect()),
-            ValidModel::Topology(t) => (
-                t.planet_sets.first().map_or(0, |s| s.angles_rad.len()),
-                t.planet_sets
-                    .iter()
-                    .flat_map(|set| {
-                        set.steps.iter().flat_map(|st| st.meshes.iter().map(|m| m.stiffness_n_per_m))
-                    })
-                    .collect(),
-            ),
-        };
-        while stiffness.len() < 2 {
-            stiffness.push(f64::NAN);
-        }
-        Self { stars, stages: stiffness.into_iter().map(|k| StageFacts { stiffness_n_per_m: k }).collect() }
-    }
-
-    /// Stars or planets per stage.
-    pub fn star_count(&self) -> usize {
-        self.stars
-    }
-}
-
 impl StudyArgs {
     /// The tolerance file (clap requires it unless a subcommand is given).
     pub fn tolerance_path(&self) -> Result<&std::path::Path> {
@@ -253,11 +210,8 @@ pub fn run(args: &McArgs) -> Result<()> {
     let samples = mc.model.settings.samples;
     let pool = args.study.pool()?;
     let in_memory_ok = crate::mc_summary_pass::fits(&mc, samples, budget);
-    let warnings = match &loaded.model {
-        ValidModel::Star(train) => epicyclic::validity::stiffness_warnings(train),
-        ValidModel::Topology(_) => Vec::new(),
-    };
-    crate::input::print_warnings(&warnings);
+    let facts = TrainFacts::of(&loaded.model);
+    crate::input::print_warnings(&facts.warnings);
     let mut store_kept = None;
     let records = match &args.out {
         Some(dir) => {
@@ -294,7 +248,6 @@ pub fn run(args: &McArgs) -> Result<()> {
         }
         None => None,
     };
-    let facts = TrainFacts::of(&loaded.model);
     let report = crate::mc_report::Report {
         model: args.study.model.label(),
         tolerances: args.study.tolerance_path()?.display().to_string(),
@@ -303,7 +256,7 @@ pub fn run(args: &McArgs) -> Result<()> {
         summary: &summary,
         linear_shares: &shares,
         sobol: sobol_indices.as_deref(),
-        warnings: &warnings,
+        warnings: &facts.warnings,
     };
     if let Some(dir) = &args.out {
         crate::mc_store::write_atomically(&dir.join("summary.json"), report.to_json()?.as_bytes())?;

@@ -13,7 +13,7 @@ pub struct Report<'a> {
     /// Tolerance file.
     pub tolerances: String,
     /// The train.
-    pub train: &'a crate::mc::TrainFacts,
+    pub train: &'a epicyclic::study::monte_carlo::TrainFacts,
     /// The study.
     pub mc: &'a MonteCarlo,
     /// The summary.
@@ -44,7 +44,7 @@ struct Json<'a> {
     chunk_size: usize,
     rng_layout: u32,
     stars: usize,
-    mesh_stiffness_n_per_m: [f64; 2],
+    mesh_stiffness_n_per_m: &'a [f64],
     stages: &'a [epicyclic::study::monte_carlo::StageSummary],
     k_gamma_tables: &'a [epicyclic::study::monte_carlo::KGammaTable],
     contact_loss_fraction: f64,
@@ -93,11 +93,8 @@ impl Report<'_> {
             seed: s.seed,
             chunk_size: s.chunk_size,
             rng_layout: epicyclic::study::monte_carlo::RNG_LAYOUT,
-            stars: self.train.star_count(),
-            mesh_stiffness_n_per_m: [
-                self.train.stages[0].stiffness_n_per_m,
-                self.train.stages[1].stiffness_n_per_m,
-            ],
+            stars: self.train.stars,
+            mesh_stiffness_n_per_m: &self.train.mesh_stiffness_n_per_m,
             stages: &self.summary.stages,
             k_gamma_tables: &self.summary.k_gamma_tables,
             contact_loss_fraction: self.summary.contact_loss_fraction,
@@ -147,7 +144,7 @@ impl Report<'_> {
 
     fn k_gamma_section(&self) -> String {
         let mut t = String::new();
-        let n = self.train.star_count();
+        let n = self.train.stars;
         let _ = writeln!(t, "K_gamma comparison for N = {n} (stage 1):");
         let st = &self.summary.stages[0];
         for k in &st.k_gamma_eq {
@@ -175,15 +172,18 @@ impl Report<'_> {
         let _ = writeln!(
             m,
             "Model `{}`, tolerances `{}`, {} samples, seed {}, chunks of {}, RNG layout {} (Philox4x32-10). \
-             Mesh stiffness {:.3e} / {:.3e} N/m (stage 1 / 2).\n",
+             Mesh stiffness {} N/m (stage {}).\n",
             self.model,
             self.tolerances,
             self.summary.samples,
             s.seed,
             s.chunk_size,
             epicyclic::study::monte_carlo::RNG_LAYOUT,
-            self.train.stages[0].stiffness_n_per_m,
-            self.train.stages[1].stiffness_n_per_m
+            stiffness_list(&self.train.mesh_stiffness_n_per_m),
+            (1..=self.train.mesh_stiffness_n_per_m.len())
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(" / ")
         );
         if !self.warnings.is_empty() {
             let _ = writeln!(m, "## Warnings\n");
@@ -298,4 +298,9 @@ impl Report<'_> {
         }
         m
     }
+}
+
+/// The stiffnesses as `2.000e10 / 1.000e10` [N/m].
+fn stiffness_list(k: &[f64]) -> String {
+    k.iter().map(|k| format!("{k:.3e}")).collect::<Vec<_>>().join(" / ")
 }

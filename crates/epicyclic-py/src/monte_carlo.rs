@@ -11,10 +11,9 @@
 use crate::errors::{from_model, model_error, solve_error};
 use crate::model::document;
 use crate::results::SIGNAL_INTERVAL;
-use epicyclic::model::ValidModel;
 use epicyclic::study::monte_carlo::{
     linear_shares, stream, summarise, ColumnType, MonteCarlo, Records, ToleranceError, ToleranceSpec,
-    RNG_LAYOUT,
+    TrainFacts, RNG_LAYOUT,
 };
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -65,38 +64,6 @@ struct Overrides {
     samples: Option<u64>,
     seed: Option<u64>,
     chunk_size: Option<usize>,
-}
-
-/// What the summary says about the train (as `epicyclic mc`): stars or planets per stage and
-/// each stage's (mesh group's) mesh stiffness.
-struct TrainFacts {
-    stars: usize,
-    mesh_stiffness_n_per_m: Vec<f64>,
-    /// The validity warnings `epicyclic mc` prints (mesh stiffness against ISO 6336).
-    warnings: Vec<String>,
-}
-
-impl TrainFacts {
-    fn of(model: &ValidModel) -> Self {
-        match model {
-            ValidModel::Star(t) => Self {
-                stars: t.star_count(),
-                mesh_stiffness_n_per_m: t.stages.iter().map(|st| st.stiffness_n_per_m).collect(),
-                warnings: epicyclic::validity::stiffness_warnings(t),
-            },
-            ValidModel::Topology(t) => Self {
-                stars: t.planet_sets.first().map_or(0, |s| s.angles_rad.len()),
-                mesh_stiffness_n_per_m: t
-                    .planet_sets
-                    .iter()
-                    .flat_map(|set| {
-                        set.steps.iter().flat_map(|st| st.meshes.iter().map(|m| m.stiffness_n_per_m))
-                    })
-                    .collect(),
-                warnings: Vec::new(),
-            },
-        }
-    }
 }
 
 /// Builds the study as `epicyclic mc` does: model (star train or planetary topology),

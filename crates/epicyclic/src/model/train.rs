@@ -25,6 +25,20 @@ pub struct BodyErrors {
     pub profile_m: f64,
 }
 
+impl BodyErrors {
+    /// No geometric error at all (the error-free train whose system gives F̄).
+    pub const NONE: Self = Self {
+        eccentricity_m: 0.0,
+        eccentricity_phase_rad: 0.0,
+        runout_m: 0.0,
+        runout_phase_rad: 0.0,
+        installation_m: 0.0,
+        installation_phase_rad: 0.0,
+        base_pitch_m: 0.0,
+        profile_m: 0.0,
+    };
+}
+
 /// Bearing support of one body: radial springs on x and y, axial on z, with viscous dampers.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Support {

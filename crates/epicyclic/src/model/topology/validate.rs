@@ -555,12 +555,7 @@ fn step(
             errors: BodyErrors {
                 eccentricity_m: ecc[i].0,
                 eccentricity_phase_rad: ecc[i].1,
-                runout_m: 0.0,
-                runout_phase_rad: 0.0,
-                installation_m: 0.0,
-                installation_phase_rad: 0.0,
-                base_pitch_m: 0.0,
-                profile_m: 0.0,
+                ..BodyErrors::NONE
             },
             bearing: *bearing,
             reference_n_per_m: 0.0,

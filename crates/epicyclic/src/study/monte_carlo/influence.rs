@@ -153,18 +153,7 @@ pub fn check_linear(train: &GearTrain) -> Result<(), InfluenceError> {
 /// The train with every deterministic error zero (its system gives F̄ and the matrices).
 fn error_free(train: &GearTrain) -> GearTrain {
     let mut t = train.clone();
-    let zero = |b: &mut crate::model::BodyModel| {
-        b.errors = crate::model::BodyErrors {
-            eccentricity_m: 0.0,
-            eccentricity_phase_rad: 0.0,
-            runout_m: 0.0,
-            runout_phase_rad: 0.0,
-            installation_m: 0.0,
-            installation_phase_rad: 0.0,
-            base_pitch_m: 0.0,
-            profile_m: 0.0,
-        }
-    };
+    let zero = |b: &mut crate::model::BodyModel| b.errors = crate::model::BodyErrors::NONE;
     zero(&mut t.ring);
     zero(&mut t.sun);
     t.small_stars.iter_mut().chain(t.large_stars.iter_mut()).for_each(zero);
@@ -303,24 +292,24 @@ impl InfluenceMap {
                 });
             }
         }
-        let stiffness: Vec<f64> = system.meshes.iter().map(|m| m.stiffness_n_per_m).collect();
-        let stages = system
-            .stages
-            .iter()
-            .map(|s| StageMap { name: s.name.clone(), meshes: s.meshes.clone() })
-            .collect();
-        Ok(Self::from_solved(mean_force_n, stages, solved, &stiffness, fundamental))
+        Ok(Self::from_solved(mean_force_n, &system, solved, fundamental))
     }
 
     /// The map from every source's solved influence (in solve order): absorbed columns dropped
     /// (listed in that order), the harmonic set and slots, the columns in source-id order.
+    /// The stages and the mesh stiffnesses (for the absorbed-column test) come from `system`.
     pub(super) fn from_solved(
         mean_force_n: Vec<f64>,
-        stages: Vec<StageMap>,
+        system: &System,
         solved: Vec<Solved>,
-        stiffness_n_per_m: &[f64],
         fundamental: f64,
     ) -> Self {
+        let stiffness_n_per_m: Vec<f64> = system.meshes.iter().map(|m| m.stiffness_n_per_m).collect();
+        let stages: Vec<StageMap> = system
+            .stages
+            .iter()
+            .map(|s| StageMap { name: s.name.clone(), meshes: s.meshes.clone() })
+            .collect();
         let mut columns = Vec::new();
         let mut absorbed = Vec::new();
         for Solved { source, harmonic, projection, influence: h } in solved {

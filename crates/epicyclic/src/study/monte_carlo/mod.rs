@@ -35,6 +35,7 @@
 mod aggregate;
 mod allocate;
 mod extrema;
+mod facts;
 mod influence;
 pub mod iso;
 mod planetary_influence;
@@ -53,6 +54,7 @@ pub use allocate::{
     allocate, cvar_sorted, design_cost, monotonicity, Allocation, AllocationRequest, Criterion,
     MonotonicityCheck, MonotonicityViolation, NonGearShares, Trial,
 };
+pub use facts::TrainFacts;
 pub use influence::{check_linear, Column, InfluenceError, InfluenceMap, StageMap};
 pub use planetary_influence::MAX_HARMONIC;
 pub use rng::{philox4x32_10, stream, uniforms, UniformPair, RNG_LAYOUT};

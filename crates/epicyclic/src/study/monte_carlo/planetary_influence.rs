@@ -12,7 +12,7 @@
 //! response `Im(F̂ e^{iωt})` gives `H = −i F̂`; a constant one gives `Re H` = the static force, and
 //! for a vector a second solve at w = i gives `Im H` = −its static force.
 
-use super::influence::{InfluenceError, InfluenceMap, Solved, StageMap};
+use super::influence::{InfluenceError, InfluenceMap, Solved};
 use super::sources::{Source, SourceType, TopologyPart};
 use super::ErrorModel;
 use crate::assembly::{assemble_topology, System};
@@ -76,27 +76,14 @@ fn check_linear(topo: &Topology) -> Result<(), InfluenceError> {
     Ok(())
 }
 
-fn zero_errors(e: &mut BodyErrors) {
-    *e = BodyErrors {
-        eccentricity_m: 0.0,
-        eccentricity_phase_rad: 0.0,
-        runout_m: 0.0,
-        runout_phase_rad: 0.0,
-        installation_m: 0.0,
-        installation_phase_rad: 0.0,
-        base_pitch_m: 0.0,
-        profile_m: 0.0,
-    };
-}
-
 /// The train with every deterministic error zero.
 fn error_free(topo: &Topology) -> Topology {
     let mut t = topo.clone();
-    t.members.iter_mut().for_each(|m| zero_errors(&mut m.errors));
+    t.members.iter_mut().for_each(|m| m.errors = BodyErrors::NONE);
     for set in &mut t.planet_sets {
         set.pin_errors_m.iter_mut().for_each(|e| *e = (0.0, 0.0));
         for st in &mut set.steps {
-            st.planets.iter_mut().for_each(|p| zero_errors(&mut p.errors));
+            st.planets.iter_mut().for_each(|p| p.errors = BodyErrors::NONE);
             st.meshes.iter_mut().for_each(|m| m.extra_error_m.iter_mut().for_each(|e| *e = 0.0));
         }
     }
@@ -230,13 +217,7 @@ impl InfluenceMap {
         let mean = PeriodicSolution::solve(&system).map_err(|e| InfluenceError::Solve(e.to_string()))?;
         let solved =
             model.sources.iter().map(|s| solve_source(&clean, s, &rotor_n)).collect::<Result<Vec<_>, _>>()?;
-        let stiffness: Vec<f64> = system.meshes.iter().map(|m| m.stiffness_n_per_m).collect();
-        let stages = system
-            .stages
-            .iter()
-            .map(|s| StageMap { name: s.name.clone(), meshes: s.meshes.clone() })
-            .collect();
-        Ok(Self::from_solved(mean.mean.mesh_forces_n, stages, solved, &stiffness, fundamental))
+        Ok(Self::from_solved(mean.mean.mesh_forces_n, &system, solved, fundamental))
     }
 
     /// The topology with the source values `w` (one per column, as a sample draws them) as its

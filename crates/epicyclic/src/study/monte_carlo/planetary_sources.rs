@@ -11,7 +11,9 @@
 
 use super::sources::{Distribution, GearKind, Source, SourceBody, SourceType, TopologyBody, TopologyPart};
 use super::spec::*;
-use super::validate::{bearing_bound, bound, check_settings, check_um, explicit_entries, Bound, UM};
+use super::validate::{
+    bearing_bound, bound, check_settings, check_um, explicit_entries, override_source, Bound,
+};
 use super::ErrorModel;
 use crate::model::topology::MemberKind;
 use crate::model::Topology;
@@ -353,17 +355,7 @@ fn apply_overrides(
                     sources.len() - 1
                 }
             };
-            let src = &mut sources[pos];
-            if let Some(v) = o.bound_um {
-                let um = check_um(&format!("{field}.bound_um"), v)?;
-                src.bound_m = um * UM;
-                src.origin = format!("override {um} um");
-                src.status = "explicit".into();
-            }
-            if let Some(d) = &o.dist {
-                src.dist = Distribution::parse(d, o.k.unwrap_or(default_k), ty.is_vector())
-                    .map_err(|m| ToleranceError::new(format!("{field}.dist"), m))?;
-            }
+            override_source(&mut sources[pos], o, &field, default_k)?;
         }
     }
     Ok(())

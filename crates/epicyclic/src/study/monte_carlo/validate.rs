@@ -485,18 +485,29 @@ fn apply_overrides(
                     sources.len() - 1
                 }
             };
-            let src = &mut sources[pos];
-            if let Some(b) = o.bound_um {
-                let um = check_um(&format!("{field}.bound_um"), b)?;
-                src.bound_m = um * UM;
-                src.origin = format!("override {um} um");
-                src.status = "explicit".into();
-            }
-            if let Some(d) = &o.dist {
-                src.dist = Distribution::parse(d, o.k.unwrap_or(default_k), ty.is_vector())
-                    .map_err(|m| ToleranceError::new(format!("{field}.dist"), m))?;
-            }
+            override_source(&mut sources[pos], o, &field, default_k)?;
         }
+    }
+    Ok(())
+}
+
+/// Applies one override entry (`tolerances.overrides."KEY"` = `field`) to its source: an explicit
+/// bound in µm and/or a distribution (shape parameter `k`, else `default_k`).
+pub(super) fn override_source(
+    src: &mut Source,
+    o: &OverrideSpec,
+    field: &str,
+    default_k: f64,
+) -> Result<(), ToleranceError> {
+    if let Some(b) = o.bound_um {
+        let um = check_um(&format!("{field}.bound_um"), b)?;
+        src.bound_m = um * UM;
+        src.origin = format!("override {um} um");
+        src.status = "explicit".into();
+    }
+    if let Some(d) = &o.dist {
+        src.dist = Distribution::parse(d, o.k.unwrap_or(default_k), src.kind.is_vector())
+            .map_err(|m| ToleranceError::new(format!("{field}.dist"), m))?;
     }
     Ok(())
 }
